@@ -1,0 +1,125 @@
+// A scene: everything that defines one simulation, as plain data (no JSON here; see protocol/).
+// Units are reduced: mean diameter d = 1, gravity g = 1, a grain of diameter D has mass D^3,
+// time in sqrt(d/g), charge in units q0 of polarization charge. See docs/model.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace grainstorm {
+
+enum class Sides { periodic, walls };
+enum class ContactModel { walton_braun, spring_dashpot };
+enum class ChargeRule { share, erase };
+
+struct InitialGrain {
+  std::array<double, 3> pos{};
+  std::array<double, 3> vel{};
+  double diameter = 1.0;
+  double top = -1.0;  // hemisphere charges in q0; a fresh grain is neutral and polarized
+  double bottom = 1.0;
+};
+
+struct Box {
+  double x = 8.0;
+  double y = 8.0;
+  Sides sides = Sides::periodic;
+  std::optional<double> lid;  // height of a frictionless ceiling; none: open top
+};
+
+struct Grains {
+  std::int64_t count = 0;  // always set after parsing (from count, layers or initial)
+  double polydispersity = 0.1;  // diameters uniform in [1 - p, 1 + p]
+  std::vector<InitialGrain> initial;  // explicit grains; empty: loose lattice from the seed
+};
+
+struct Contact {
+  ContactModel model = ContactModel::walton_braun;
+  double restitution = 0.94;
+  double stiffness = 2000.0;  // K1 (Walton-Braun loading) or k (spring-dashpot), in m g / d
+};
+
+// Effects: each is simulated only when present.
+struct Gravity {
+  double g = 1.0;
+};
+struct SplashFloor {
+  double v0 = 2.7;
+};
+struct VibratingFloor {
+  double amplitude = 0.5;
+  double frequency = 0.859;
+};
+struct Field {
+  double levitation_charge = 50.0;  // Q*: charge whose field force equals the weight of a unit mass
+};
+struct Charging {
+  ChargeRule rule = ChargeRule::share;
+};
+struct LevitationRemoval {};
+
+struct Effects {
+  std::optional<Gravity> gravity;
+  std::optional<SplashFloor> splash_floor;
+  std::optional<VibratingFloor> vibrating_floor;
+  std::optional<Field> field;
+  std::optional<Charging> charging;
+  std::optional<LevitationRemoval> levitation_removal;
+};
+
+struct Run {
+  std::int64_t steps = 200000;  // always set after parsing (from steps or time)
+  double steps_per_contact = 20.0;
+  std::optional<double> dt;  // overrides steps_per_contact
+  std::int64_t warmup_steps = 0;
+  double skin = 0.3;  // Verlet skin, in d
+};
+
+struct Output {
+  std::int64_t every = 1000;
+  std::array<double, 2> levitation_window{15.0, 21.0};
+  int histogram_bins = 40;
+  std::optional<std::array<double, 2>> histogram_range;  // none: symmetric, from the data
+  double profile_slice = 1.0;
+  double profile_height = 30.0;
+};
+
+struct Scene {
+  int version = 1;
+  std::string name = "scene";
+  std::uint64_t seed = 1;
+  Box box;
+  Grains grains;
+  Contact contact;
+  Effects effects;
+  Run run;
+  Output output;
+};
+
+// Values that follow from a scene; `validate` shows them.
+struct Derived {
+  double contact_duration = 0.0;  // of the stiffest (smallest) grain pair
+  double dt = 0.0;
+  double layers = 0.0;  // N / (62 grains per 8 x 8 monolayer, scaled with the area)
+  double max_diameter = 0.0;
+};
+Derived derive(const Scene& scene);
+
+// Grains per monolayer in an 8 x 8 box, as the paper counts layers.
+inline constexpr double kGrainsPerMonolayer8x8 = 62.0;
+
+// A violation of a rule that spans several fields (prerequisites, sizes). `path` is a JSON pointer
+// into the scene document, so the protocol layer can report it unchanged.
+struct SceneProblem {
+  std::string path;
+  std::string reason;
+};
+std::vector<SceneProblem> check(const Scene& scene);
+
+// Names of the effects a scene composes, in the order they act; the summary lists them.
+std::vector<std::string> active_effects(const Scene& scene);
+
+}  // namespace grainstorm
