@@ -1,0 +1,67 @@
+// Frames and summaries as JSON. Dotted names of interfaces.md (charge.mean, profile.phi) are nested
+// objects; keys of effects that were not simulated are left out, never written as null or zero.
+#include "grainstorm/protocol/frame_json.hpp"
+#include "grainstorm/protocol/scene_json.hpp"
+
+namespace grainstorm::protocol {
+
+namespace {
+
+using nlohmann::json;
+
+json charge_json(const ChargeStats& charge) {
+  return {{"mean", charge.mean},
+          {"mean_abs", charge.mean_abs},
+          {"histogram", {{"edges", charge.histogram.edges}, {"counts", charge.histogram.counts}}}};
+}
+
+json estimate_json(const Estimate& e) {
+  return {{"mean", e.mean}, {"stderr", e.std_error}, {"samples", e.samples}};
+}
+
+json averages_json(const Summary& s) {
+  json phi = json::array();
+  for (const Estimate& e : s.phi) phi.push_back(estimate_json(e));
+  json j{{"levitated", estimate_json(s.levitated)},
+         {"collision_rate", estimate_json(s.collision_rate)},
+         {"phi", phi}};
+  if (s.mean_abs_charge) j["mean_abs_charge"] = estimate_json(*s.mean_abs_charge);
+  if (s.mean_charge) j["mean_charge"] = estimate_json(*s.mean_charge);
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const Frame& frame) {
+  json j{{"seq", frame.seq},
+         {"step", frame.step},
+         {"time", frame.time},
+         {"grains", frame.grains},
+         {"waiting", frame.waiting},
+         {"levitated", frame.levitated},
+         {"collisions", frame.collisions},
+         {"floor_hits", frame.floor_hits},
+         {"max_overlap", frame.max_overlap},
+         {"kinetic_energy", frame.kinetic_energy},
+         {"bed_height", frame.bed_height},
+         {"profile", {{"phi", frame.phi}}}};
+  if (frame.charge) j["charge"] = charge_json(*frame.charge);
+  if (frame.removed) j["removed"] = *frame.removed;
+  return j;
+}
+
+nlohmann::json to_json(const Summary& summary, const Scene& scene) {
+  return {{"scene", to_json(scene)},
+          {"steps", summary.steps},
+          {"time", summary.time},
+          {"wall_seconds", summary.wall_seconds},
+          {"particle_steps_per_second", summary.particle_steps_per_second},
+          {"stopped", summary.stopped},
+          {"contact_model", summary.contact_model},
+          {"effects", summary.effects},
+          {"frames", summary.frames},
+          {"averages", averages_json(summary)},
+          {"last", to_json(summary.last)}};
+}
+
+}  // namespace grainstorm::protocol
