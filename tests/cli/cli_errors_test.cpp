@@ -1,0 +1,85 @@
+// Bad scenes and bad command lines: exit status 2 and a message naming the JSON path and reason.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_process.hpp"
+
+namespace grainstorm::cli_test {
+namespace {
+
+// Both commands that read a scene reject it the same way, before doing anything else.
+void expect_rejected(const char* scene, const std::string& message_start) {
+  for (const char* command : {"run", "validate"}) {
+    SCOPED_TRACE(command);
+    Scratch scratch;
+    const auto file = scratch.write("scene.json", scene);
+    const Outcome o = run(scratch, {command, file.string()});
+    EXPECT_EQ(o.exit_code, 2);
+    EXPECT_EQ(o.err.rfind(message_start, 0), 0u) << o.err;
+    EXPECT_EQ(o.out, "");
+  }
+}
+
+TEST(CliBadScene, MalformedJson) {
+  expect_rejected(R"({"grains": {"count": 10})", "error: (document): malformed JSON: parse error");
+}
+
+TEST(CliBadScene, UnknownKey) {
+  expect_rejected(R"({"grains": {"count": 10, "colour": "red"}})",
+                  "error: /grains/colour: unknown key\n");
+}
+
+TEST(CliBadScene, NegativeCount) {
+  expect_rejected(R"({"grains": {"count": -5}})", "error: /grains/count: must be >= 1\n");
+}
+
+TEST(CliBadScene, RestitutionAboveOne) {
+  expect_rejected(R"({"grains": {"count": 10}, "contact": {"restitution": 1.5}})",
+                  "error: /contact/restitution: must be in (0, 1]\n");
+}
+
+TEST(CliBadScene, WrongType) {
+  expect_rejected(R"({"grains": {"count": 10}, "effects": {"field": {"levitation_charge": "x"}}})",
+                  "error: /effects/field/levitation_charge: expected a number\n");
+}
+
+TEST(CliBadScene, LevitationRemovalWithoutField) {
+  expect_rejected(
+      R"({"grains": {"count": 10}, "effects": {"charging": {}, "levitation_removal": {}}})",
+      "error: /effects/levitation_removal: ");
+}
+
+TEST(CliUsage, UsageErrorsExitTwo) {
+  Scratch scratch;
+  EXPECT_EQ(run(scratch, {}).exit_code, 2);
+  EXPECT_EQ(run(scratch, {"frobnicate"}).exit_code, 2);
+  EXPECT_EQ(run(scratch, {"run"}).exit_code, 2);
+  EXPECT_EQ(run(scratch, {"run", (scratch.dir() / "missing.json").string()}).exit_code, 2);
+  const auto file = scratch.write("scene.json", R"({"grains": {"count": 10}})");
+  EXPECT_EQ(run(scratch, {"run", file.string(), "--bogus"}).exit_code, 2);
+}
+
+TEST(CliUsage, HelpExitsZero) {
+  Scratch scratch;
+  const Outcome o = run(scratch, {"--help"});
+  EXPECT_EQ(o.exit_code, 0);
+  EXPECT_NE(o.out.find("validate"), std::string::npos) << o.out;
+}
+
+TEST(CliValidate, PrintsTheCompletedSceneWithDerivedValues) {
+  Scratch scratch;
+  const auto file = scratch.write("scene.json", R"({"grains": {"layers": 1}})");
+  const Outcome o = run(scratch, {"validate", file.string()});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["grains"]["count"], 62);
+  EXPECT_GT(j["derived"]["dt"].get<double>(), 0.0);
+  const Outcome compact = run(scratch, {"validate", file.string(), "--json"});
+  ASSERT_EQ(compact.exit_code, 0) << compact.err;
+  EXPECT_EQ(lines(compact.out).size(), 1u);
+  EXPECT_EQ(nlohmann::json::parse(compact.out), j);
+}
+
+}  // namespace
+}  // namespace grainstorm::cli_test
