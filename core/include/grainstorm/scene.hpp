@@ -31,8 +31,8 @@ struct Box {
 };
 
 struct Grains {
-  std::int64_t count = 0;  // always set after parsing (from count, layers or initial)
-  double polydispersity = 0.1;  // diameters uniform in [1 - p, 1 + p]
+  std::int64_t count = 0;             // always set after parsing (from count, layers or initial)
+  double polydispersity = 0.1;        // diameters uniform in [1 - p, 1 + p]
   std::vector<InitialGrain> initial;  // explicit grains; empty: loose lattice from the seed
 };
 

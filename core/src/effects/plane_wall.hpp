@@ -1,0 +1,94 @@
+// Frictionless plane walls (floor, lid, sides, the vibrating floor) with the scene's contact law
+// against an infinitely heavy wall (reduced mass = grain mass). The law is a template parameter.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "contact_law.hpp"
+#include "effect.hpp"
+
+namespace grainstorm {
+
+struct WallPlane {
+  GrainState::Wall slot;  // which per-grain history array
+  int axis;               // 0: x, 1: y, 2: z
+  double side;            // +1: grains live above/right of the plane, -1: below/left
+  double position;        // at rest
+};
+
+// Where a moving wall is and how fast it moves, at time t.
+struct WallMotion {
+  double amplitude = 0.0;
+  double angular_frequency = 0.0;
+  double offset(double t) const { return amplitude * std::sin(angular_frequency * t); }
+  double speed(double t) const {
+    return amplitude * angular_frequency * std::cos(angular_frequency * t);
+  }
+};
+
+template <class Law>
+class PlaneWalls final : public Effect {
+ public:
+  PlaneWalls(const Contact& c, std::vector<WallPlane> planes, WallMotion motion, World& w)
+      : law_(c), planes_(std::move(planes)), motion_(motion) {
+    for (const auto& p : planes_) w.grains.wall_history[p.slot].assign(w.grains.x.size(), 0.0);
+  }
+
+  void add_forces(World& w) override {
+    for (const auto& p : planes_) push(w, p);
+  }
+
+  double potential_energy(const World& w) const override {
+    const GrainState& g = w.grains;
+    double e = 0.0;
+    for (const auto& p : planes_) {
+      const double wall = p.position + motion_.offset(w.time);
+      for (std::int64_t i = 0; i < g.active; ++i) {
+        const double delta = g.radius[i] - p.side * (coord(g, p.axis)[i] - wall);
+        if (delta > 0.0) e += law_.energy(delta, g.wall_history[p.slot][i]);
+      }
+    }
+    return e;
+  }
+
+ private:
+  static const double* coord(const GrainState& g, int axis) {
+    return axis == 0 ? g.x.data() : axis == 1 ? g.y.data() : g.z.data();
+  }
+
+  void push(World& w, const WallPlane& p) const {
+    GrainState& g = w.grains;
+    const double wall = p.position + motion_.offset(w.time);
+    const double wall_speed = motion_.speed(w.time);
+    const double* pos = coord(g, p.axis);
+    const double* vel = p.axis == 0 ? g.vx.data() : p.axis == 1 ? g.vy.data() : g.vz.data();
+    double* force = p.axis == 0 ? g.fx.data() : p.axis == 1 ? g.fy.data() : g.fz.data();
+    double* history = g.wall_history[p.slot].data();
+    double max_overlap = w.max_overlap;
+    for (std::int64_t i = 0; i < g.active; ++i) {
+      const double delta = g.radius[i] - p.side * (pos[i] - wall);
+      if (delta <= 0.0) {
+        history[i] = 0.0;
+        continue;
+      }
+      if (history[i] <= 0.0 && p.slot == GrainState::kFloor) {
+        ++w.counters.floor_hits;
+      }
+      const double approach = -p.side * (vel[i] - wall_speed);
+      force[i] += p.side * law_.force(delta, approach, g.mass[i], history[i]);
+      max_overlap = std::max(max_overlap, delta);
+    }
+    w.max_overlap = max_overlap;
+  }
+
+  Law law_;
+  std::vector<WallPlane> planes_;
+  WallMotion motion_;
+};
+
+// The walls of `planes` with the scene's contact law.
+std::unique_ptr<Effect> make_plane_walls(const Scene& scene, World& w,
+                                         std::vector<WallPlane> planes, WallMotion motion = {});
+
+}  // namespace grainstorm

@@ -1,0 +1,66 @@
+// Grains in structure-of-arrays storage. Slots [0, active) are in the box; slots [active, size)
+// hold removed grains waiting for a free spot on the floor. `id` is stable across reordering so
+// contact history survives neighbour-list rebuilds.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace grainstorm {
+
+struct GrainState {
+  std::vector<double> x, y, z;
+  std::vector<double> vx, vy, vz;
+  std::vector<double> fx, fy, fz;  // force of the current step
+  std::vector<double> radius, mass, inv_mass;
+  std::vector<std::uint32_t> id;
+  // Hemisphere charges in fixed point (kChargeScale per q0); empty without charging.
+  std::vector<std::int64_t> top, bottom;
+  // Per-grain contact history (max overlap) against each plane wall; a wall allocates its slot.
+  enum Wall { kFloor, kLid, kXLow, kXHigh, kYLow, kYHigh, kWallCount };
+  std::array<std::vector<double>, kWallCount> wall_history;
+  std::int64_t active = 0;
+
+  std::int64_t size() const { return static_cast<std::int64_t>(x.size()); }
+  bool charged() const { return !top.empty(); }
+
+  void resize(std::int64_t n, bool with_charge) {
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass}) {
+      v->assign(static_cast<std::size_t>(n), 0.0);
+    }
+    id.resize(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i)
+      id[static_cast<std::size_t>(i)] = static_cast<std::uint32_t>(i);
+    if (with_charge) {
+      top.assign(static_cast<std::size_t>(n), 0);
+      bottom.assign(static_cast<std::size_t>(n), 0);
+    }
+    active = n;
+  }
+
+  void set_diameter(std::int64_t i, double diameter) {
+    radius[i] = 0.5 * diameter;
+    mass[i] = diameter * diameter * diameter;
+    inv_mass[i] = 1.0 / mass[i];
+  }
+
+  std::int64_t net_charge(std::int64_t i) const { return top[i] + bottom[i]; }
+
+  void swap_slots(std::int64_t a, std::int64_t b) {
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass}) {
+      std::swap((*v)[a], (*v)[b]);
+    }
+    std::swap(id[a], id[b]);
+    for (auto& h : wall_history) {
+      if (!h.empty()) std::swap(h[a], h[b]);
+    }
+    if (charged()) {
+      std::swap(top[a], top[b]);
+      std::swap(bottom[a], bottom[b]);
+    }
+  }
+};
+
+}  // namespace grainstorm

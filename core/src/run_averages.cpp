@@ -1,0 +1,59 @@
+#include "run_averages.hpp"
+
+#include <cmath>
+
+namespace grainstorm {
+
+void RunAverages::add(const Frame& f, const Frame& previous) {
+  if (f.charge) {
+    mean_abs_charge_.push_back(f.charge->mean_abs);
+    mean_charge_.push_back(f.charge->mean);
+  }
+  levitated_.push_back(static_cast<double>(f.levitated));
+  const double span = f.time - previous.time;
+  const double grains = static_cast<double>(f.grains + f.waiting);
+  if (span > 0.0 && grains > 0.0) {
+    collision_rate_.push_back(static_cast<double>(f.collisions - previous.collisions) /
+                              (span * grains));
+  }
+  phi_.resize(f.phi.size());
+  for (std::size_t k = 0; k < f.phi.size(); ++k) phi_[k].push_back(f.phi[k]);
+}
+
+Estimate RunAverages::estimate(const std::vector<double>& samples) {
+  Estimate e;
+  e.samples = static_cast<std::int64_t>(samples.size());
+  if (samples.empty()) return e;
+  double sum = 0.0;
+  for (double v : samples) sum += v;
+  e.mean = sum / static_cast<double>(samples.size());
+  const std::size_t batches = std::min<std::size_t>(kBatches, samples.size());
+  if (batches < 2) return e;
+  const std::size_t per = samples.size() / batches;
+  // The first samples that do not fill a batch are left out of the spread only.
+  const std::size_t skip = samples.size() - per * batches;
+  std::vector<double> means(batches, 0.0);
+  double grand = 0.0;
+  for (std::size_t b = 0; b < batches; ++b) {
+    for (std::size_t k = 0; k < per; ++k) means[b] += samples[skip + b * per + k];
+    means[b] /= static_cast<double>(per);
+    grand += means[b] / static_cast<double>(batches);
+  }
+  double sq = 0.0;
+  for (double m : means) sq += (m - grand) * (m - grand);
+  e.std_error = std::sqrt(sq / static_cast<double>(batches - 1) / static_cast<double>(batches));
+  return e;
+}
+
+void RunAverages::fill(Summary& s) const {
+  if (!mean_abs_charge_.empty() || s.last.charge) {
+    s.mean_abs_charge = estimate(mean_abs_charge_);
+    s.mean_charge = estimate(mean_charge_);
+  }
+  s.levitated = estimate(levitated_);
+  s.collision_rate = estimate(collision_rate_);
+  s.phi.clear();
+  for (const auto& series : phi_) s.phi.push_back(estimate(series));
+}
+
+}  // namespace grainstorm

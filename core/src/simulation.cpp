@@ -1,0 +1,190 @@
+#include "grainstorm/simulation.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include "effect.hpp"
+#include "frame_meter.hpp"
+#include "initial_state.hpp"
+#include "pair_forces.hpp"
+#include "run_averages.hpp"
+
+namespace grainstorm {
+
+namespace {
+std::string describe_problems(const std::vector<SceneProblem>& problems) {
+  std::string text = "invalid scene:";
+  for (const auto& p : problems) text += " " + p.path + ": " + p.reason + ";";
+  return text;
+}
+
+const Scene& checked(const Scene& scene) {
+  const auto problems = check(scene);
+  if (!problems.empty()) throw std::invalid_argument(describe_problems(problems));
+  return scene;
+}
+}  // namespace
+
+struct Simulation::Impl {
+  explicit Impl(const Scene& s)
+      : scene(checked(s)),
+        world(scene, derive(scene)),
+        pairs(make_pair_forces(scene, needs_contact_counts(scene))) {
+    place_initial_grains(world);
+    effects = compose_effects(scene, world);
+    compute_forces();
+  }
+
+  void compute_forces() {
+    GrainState& g = world.grains;
+    if (world.rebuild_needed || world.neighbors.stale(g)) {
+      world.neighbors.rebuild(g);
+      world.rebuild_needed = false;
+    }
+    std::fill(g.fx.begin(), g.fx.end(), 0.0);
+    std::fill(g.fy.begin(), g.fy.end(), 0.0);
+    std::fill(g.fz.begin(), g.fz.end(), 0.0);
+    pairs->compute(world);
+    for (auto& e : effects) e.effect->add_forces(world);
+  }
+
+  void kick(double half_dt) {
+    GrainState& g = world.grains;
+    for (std::int64_t i = 0; i < g.active; ++i) {
+      const double a = half_dt * g.inv_mass[i];
+      g.vx[i] += a * g.fx[i];
+      g.vy[i] += a * g.fy[i];
+      g.vz[i] += a * g.fz[i];
+    }
+  }
+
+  void drift(double dt) {
+    GrainState& g = world.grains;
+    for (std::int64_t i = 0; i < g.active; ++i) {
+      g.x[i] += dt * g.vx[i];
+      g.y[i] += dt * g.vy[i];
+      g.z[i] += dt * g.vz[i];
+    }
+  }
+
+  // Velocity Verlet: half kick, drift, boundaries, forces at the new positions, half kick.
+  void step_once() {
+    const double dt = world.dt;
+    kick(0.5 * dt);
+    drift(dt);
+    ++world.step;
+    world.time = static_cast<double>(world.step) * dt;
+    for (auto& e : effects) e.effect->after_drift(world);
+    compute_forces();
+    kick(0.5 * dt);
+    for (auto& e : effects) e.effect->end_step(world);
+  }
+
+  Scene scene;
+  World world;
+  std::unique_ptr<PairForces> pairs;
+  std::vector<ComposedEffect> effects;
+  std::int64_t next_seq = 0;
+};
+
+Simulation::Simulation(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+Simulation::~Simulation() = default;
+
+void Simulation::advance(std::int64_t steps) {
+  for (std::int64_t s = 0; s < steps; ++s) impl_->step_once();
+}
+
+Frame Simulation::frame() {
+  return measure_frame(impl_->world, impl_->next_seq++);
+}
+
+Summary Simulation::run(Observer& observer) {
+  const Scene& s = impl_->scene;
+  const auto started = std::chrono::steady_clock::now();
+  const std::int64_t first_step = step();
+  RunAverages averages;
+  Summary summary;
+  Frame previous = measure_frame(impl_->world, -1);
+  impl_->world.max_overlap = previous.max_overlap;  // measuring must not reset the window
+  while (step() < s.run.steps) {
+    if (observer.should_stop()) {
+      summary.stopped = true;
+      break;
+    }
+    impl_->step_once();
+    if (step() % s.output.every != 0 && step() != s.run.steps) continue;
+    Frame f = frame();
+    if (f.step > s.run.warmup_steps) averages.add(f, previous);
+    observer.on_frame(f);
+    previous = std::move(f);
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  summary.steps = step() - first_step;
+  summary.time = time();
+  summary.wall_seconds = wall;
+  const double grain_steps = static_cast<double>(impl_->world.grains.size() * summary.steps);
+  summary.particle_steps_per_second = wall > 0.0 ? grain_steps / wall : 0.0;
+  summary.contact_model =
+      s.contact.model == ContactModel::walton_braun ? "walton-braun" : "spring-dashpot";
+  summary.effects = active_effects(s);
+  summary.frames = impl_->next_seq;
+  summary.last = previous;
+  averages.fill(summary);
+  return summary;
+}
+
+std::int64_t Simulation::step() const {
+  return impl_->world.step;
+}
+double Simulation::time() const {
+  return impl_->world.time;
+}
+double Simulation::dt() const {
+  return impl_->world.dt;
+}
+const Scene& Simulation::scene() const {
+  return impl_->scene;
+}
+
+Snapshot Simulation::snapshot() const {
+  const GrainState& g = impl_->world.grains;
+  Snapshot snap;
+  for (std::int64_t i = 0; i < g.active; ++i) {
+    snap.pos.push_back({g.x[i], g.y[i], g.z[i]});
+    snap.vel.push_back({g.vx[i], g.vy[i], g.vz[i]});
+    snap.diameter.push_back(2.0 * g.radius[i]);
+    if (g.charged()) {
+      snap.top.push_back(static_cast<double>(g.top[i]) / static_cast<double>(kChargeScale));
+      snap.bottom.push_back(static_cast<double>(g.bottom[i]) / static_cast<double>(kChargeScale));
+    }
+  }
+  return snap;
+}
+
+ChargeLedger Simulation::ledger() const {
+  const World& w = impl_->world;
+  ChargeLedger l = w.ledger;
+  l.total = 0;
+  if (w.grains.charged()) {
+    // waiting grains count too: their charge is still in the system
+    for (std::int64_t i = 0; i < w.grains.size(); ++i) l.total += w.grains.net_charge(i);
+  }
+  return l;
+}
+
+Energy Simulation::energy() const {
+  const World& w = impl_->world;
+  const GrainState& g = w.grains;
+  Energy e;
+  for (std::int64_t i = 0; i < g.active; ++i) {
+    e.kinetic += 0.5 * g.mass[i] * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
+  }
+  e.elastic = impl_->pairs->elastic_energy(w);
+  for (const auto& c : impl_->effects) {
+    (c.name == "gravity" ? e.gravitational : e.elastic) += c.effect->potential_energy(w);
+  }
+  return e;
+}
+
+}  // namespace grainstorm

@@ -1,0 +1,56 @@
+// Acceptance 1: a binary head-on impact (no gravity) rebounds with the restitution of the law.
+#include <gtest/gtest.h>
+
+#include "test_scenes.hpp"
+
+namespace grainstorm {
+namespace {
+
+// Measured restitution of a head-on impact at relative speed u along x.
+double measured_restitution(ContactModel model, double e, double u, double steps_per_contact) {
+  Scene s = test::bare_scene();
+  s.contact.model = model;
+  s.contact.restitution = e;
+  s.run.steps_per_contact = steps_per_contact;
+  const double gap = 0.02;
+  s.grains.initial = {test::grain({5.0, 10.0, 10.0}, {0.5 * u, 0.0, 0.0}),
+                      test::grain({6.0 + gap, 10.0, 10.0}, {-0.5 * u, 0.0, 0.0})};
+  Simulation sim(s);
+  bool touched = false;
+  for (int step = 0; step < 10000000; ++step) {
+    sim.advance(1);
+    const Snapshot snap = sim.snapshot();
+    const double d = test::distance(snap, 0, 1);
+    if (d < 1.0) touched = true;
+    if (touched && d >= 1.0) return (snap.vel[1][0] - snap.vel[0][0]) / u;
+  }
+  return -1.0;
+}
+
+class WaltonBraunRestitution : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(WaltonBraunRestitution, EqualsEAtAnySpeed) {
+  const auto [e, u] = GetParam();
+  EXPECT_NEAR(measured_restitution(ContactModel::walton_braun, e, u, 20.0), e, 1e-3)
+      << "e = " << e << ", impact speed " << u;
+}
+
+// Impact speeds spanning 100x, at the default resolution of 20 steps per contact.
+INSTANTIATE_TEST_SUITE_P(SpeedsAndRestitutions, WaltonBraunRestitution,
+                         ::testing::Combine(::testing::Values(0.5, 0.94),
+                                            ::testing::Values(0.05, 0.5, 5.0)));
+
+class SpringDashpotRestitution : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(SpringDashpotRestitution, WithinTwoPercent) {
+  const auto [e, u] = GetParam();
+  const double measured = measured_restitution(ContactModel::spring_dashpot, e, u, 20.0);
+  EXPECT_NEAR(measured, e, 0.02 * e) << "e = " << e << ", impact speed " << u;
+}
+
+INSTANTIATE_TEST_SUITE_P(SpeedsAndRestitutions, SpringDashpotRestitution,
+                         ::testing::Combine(::testing::Values(0.5, 0.94),
+                                            ::testing::Values(0.05, 0.5, 5.0)));
+
+}  // namespace
+}  // namespace grainstorm

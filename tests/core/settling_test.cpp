@@ -1,0 +1,36 @@
+// Acceptance 8: a 20-layer bed settles under gravity on a plain floor with largest overlap below
+// 1 % d once at rest, and no energy gain.
+#include <gtest/gtest.h>
+
+#include "test_scenes.hpp"
+
+namespace grainstorm {
+namespace {
+
+TEST(Settling, TwentyLayerBedSettlesWithSmallOverlap) {
+  Scene s;
+  s.grains.count = 20 * 62;
+  s.effects.gravity = Gravity{};
+  s.run.steps = 60000;
+  s.output.every = 1000;
+  Simulation sim(s);
+  double energy = sim.energy().total();
+  // Falling from the lattice, impacts overlap more; the bed at rest is what must stay below 1 %.
+  double settled_overlap = 0.0;
+  const std::int64_t blocks = s.run.steps / s.output.every;
+  for (std::int64_t block = 0; block < blocks; ++block) {
+    sim.advance(s.output.every);
+    const double now = sim.energy().total();
+    // Only dissipation: total energy may not rise (beyond rounding) between frames.
+    EXPECT_LE(now, energy + 1e-9 * std::abs(energy)) << "at step " << sim.step();
+    energy = now;
+    const double overlap = sim.frame().max_overlap;
+    if (block >= blocks - 10) settled_overlap = std::max(settled_overlap, overlap);
+  }
+  EXPECT_LT(settled_overlap, 0.01);
+  const Frame end = sim.frame();
+  EXPECT_LT(end.kinetic_energy, 1e-3) << "settled: kinetic energy per grain nearly zero";
+}
+
+}  // namespace
+}  // namespace grainstorm
