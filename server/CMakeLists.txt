@@ -1,0 +1,32 @@
+# grainstormd: the JSON-RPC job server. Everything but main() is a library, for the tests.
+find_package(Boost 1.74 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(SQLite3 REQUIRED)
+
+add_library(grainstorm_server STATIC
+  dispatcher.cpp
+  frame_hub.cpp
+  job.cpp
+  job_manager.cpp
+  job_queue.cpp
+  job_runner.cpp
+  job_store.cpp
+  line_framer.cpp
+  listener.cpp
+  methods.cpp
+  notifications.cpp
+  options.cpp
+  params.cpp
+  session.cpp
+  sqlite.cpp)
+target_include_directories(grainstorm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(grainstorm_server PUBLIC GRAINSTORM_VERSION="${PROJECT_VERSION}"
+                           BOOST_ASIO_NO_DEPRECATED)
+target_link_libraries(grainstorm_server
+  PUBLIC grainstorm_protocol Boost::headers spdlog::spdlog SQLite::SQLite3 CLI11::CLI11
+         Threads::Threads
+  PRIVATE grainstorm_warnings)
+
+add_executable(grainstormd main.cpp)
+target_link_libraries(grainstormd PRIVATE grainstorm_server grainstorm_warnings)
+install(TARGETS grainstormd RUNTIME DESTINATION bin)

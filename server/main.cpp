@@ -1,0 +1,107 @@
+// grainstormd: the JSON-RPC job server. Wires the store, queue, workers and listener together and
+// runs until SIGTERM or SIGINT.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/address.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <csignal>
+#include <filesystem>
+#include <future>
+#include <iostream>
+#include <thread>
+#include <vector>
+
+#include "dispatcher.hpp"
+#include "frame_hub.hpp"
+#include "job_manager.hpp"
+#include "job_queue.hpp"
+#include "job_store.hpp"
+#include "listener.hpp"
+#include "methods.hpp"
+#include "options.hpp"
+
+namespace {
+
+namespace asio = boost::asio;
+namespace gs = grainstorm::server;
+
+void setup_logging(const std::string& level) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("grainstormd"));
+  spdlog::set_level(spdlog::level::from_str(level));
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+}
+
+std::vector<std::thread> start_threads(unsigned count, const std::function<void()>& body) {
+  std::vector<std::thread> threads;
+  for (unsigned i = 0; i < count; ++i) threads.emplace_back(body);
+  return threads;
+}
+
+void join(std::vector<std::thread>& threads) {
+  for (auto& t : threads) t.join();
+}
+
+int serve(gs::Options& options) {
+  if (options.workers == 0) options.workers = std::max(1u, std::thread::hardware_concurrency());
+  std::filesystem::create_directories(options.data);
+  gs::JobStore store(options.data);
+  gs::FrameHub hub;
+  gs::JobQueue queue(options.queue_capacity);
+  gs::JobManager jobs(store, hub, queue, options.jobs);
+  jobs.recover();
+
+  asio::io_context io;
+  const asio::ip::tcp::endpoint endpoint(asio::ip::make_address(options.listen), options.port);
+  gs::Dispatcher dispatcher;
+  std::shared_ptr<gs::Listener> listener;
+  const gs::MethodContext context{jobs, options, gs::read_token(options.token_file),
+                                  [&listener] { return listener->connections(); }, gs::unix_now()};
+  gs::add_methods(dispatcher, context);
+  listener = std::make_shared<gs::Listener>(io, endpoint, dispatcher, jobs, options.session,
+                                            options.max_connections);
+  listener->start();
+
+  std::promise<int> stop_signal;
+  asio::signal_set signals(io, SIGTERM, SIGINT);
+  signals.async_wait([&](const boost::system::error_code& ec, int signal) {
+    if (!ec) stop_signal.set_value(signal);
+  });
+
+  auto workers = start_threads(options.workers, [&jobs] { jobs.work(); });
+  auto io_threads = start_threads(options.io_threads, [&io] { io.run(); });
+  spdlog::info("listening on {}:{} with {} worker(s), data in {}", options.listen, listener->port(),
+               options.workers, options.data);
+  // Tests and scripts that ask for --port 0 read the chosen port from this line.
+  std::cout << "grainstormd listening on " << options.listen << ":" << listener->port()
+            << std::endl;
+
+  const int signal = stop_signal.get_future().get();
+  spdlog::info("signal {}: stopping; running jobs stop at their next step and are re-queued",
+               signal);
+  listener->stop();
+  jobs.stop();
+  join(workers);
+  io.stop();
+  join(io_threads);
+  spdlog::info("stopped");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"grainstormd: the grainstorm JSON-RPC job server (see docs/server.md)"};
+  gs::Options options;
+  gs::add_options(app, options);
+  app.set_version_flag("--version", GRAINSTORM_VERSION);
+  CLI11_PARSE(app, argc, argv);
+  setup_logging(options.log_level);
+  try {
+    return serve(options);
+  } catch (const std::exception& e) {
+    spdlog::critical("{}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,167 @@
+#include "methods.hpp"
+
+#include <limits>
+
+#include "grainstorm/protocol/rpc.hpp"
+#include "grainstorm/protocol/scene_json.hpp"
+#include "params.hpp"
+
+namespace grainstorm::server {
+namespace {
+
+using nlohmann::json;
+namespace rpc = protocol::rpc;
+
+constexpr std::int64_t kMaxPriority = 1000000;
+constexpr std::int64_t kMaxInt = std::numeric_limits<std::int64_t>::max();
+
+json optional_number(const std::optional<double>& value) {
+  return value ? json(*value) : json(nullptr);
+}
+
+json job_json(const JobRecord& job) {
+  const double fraction =
+      job.steps_total > 0 ? static_cast<double>(job.steps_done) / job.steps_total : 0.0;
+  json out{{"id", job.id},
+           {"name", job.name},
+           {"state", to_string(job.state)},
+           {"priority", job.priority},
+           {"submitted_at", job.submitted_at},
+           {"started_at", optional_number(job.started_at)},
+           {"finished_at", optional_number(job.finished_at)},
+           {"attempts", job.attempts},
+           {"progress",
+            {{"step", job.steps_done},
+             {"steps", job.steps_total},
+             {"frames", job.frames},
+             {"fraction", fraction}}}};
+  if (!job.error.empty()) out["error"] = job.error;
+  return out;
+}
+
+// Constant time in the token's length, so a wrong guess says nothing about how close it was.
+bool same_token(const std::string& given, const std::string& expected) {
+  unsigned char diff = given.size() == expected.size() ? 0 : 1;
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    diff |= static_cast<unsigned char>(given[i] ^ expected[i % expected.size()]);
+  }
+  return diff == 0;
+}
+
+void authorize(const MethodContext& ctx, const json& params, const char* method) {
+  if (ctx.token.empty()) return;
+  const auto it = params.find("token");
+  if (it != params.end() && it->is_string() && same_token(it->get<std::string>(), ctx.token)) {
+    return;
+  }
+  throw rpc::Error(
+      rpc::code::unauthorized, rpc::message_for(rpc::code::unauthorized),
+      json{{"path", "/token"},
+           {"reason", std::string(method) + " needs the server's token in params.token"}});
+}
+
+json server_info(const MethodContext& ctx) {
+  const Options& o = ctx.options;
+  return {{"name", "grainstormd"},
+          {"version", GRAINSTORM_VERSION},
+          {"started_at", ctx.started_at},
+          {"workers", o.workers},
+          {"queued", ctx.jobs.queued()},
+          {"running", ctx.jobs.running()},
+          {"connections", ctx.connections()},
+          {"auth", !ctx.token.empty()},
+          {"limits",
+           {{"max_connections", o.max_connections},
+            {"queue", o.queue_capacity},
+            {"max_line_bytes", o.session.max_line_bytes},
+            {"stream_buffer_bytes", o.session.stream_buffer_bytes},
+            {"max_watches", o.session.max_watches},
+            {"max_grains", o.jobs.max_grains},
+            {"max_steps", o.jobs.max_steps}}}};
+}
+
+json submit(const MethodContext& ctx, const json& params) {
+  authorize(ctx, params, "job.submit");
+  const Params p(params, {"scene", "priority", "id"});
+  const json& scene = p.object("scene");
+  const auto priority = p.optional_int("priority", -kMaxPriority, kMaxPriority).value_or(0);
+  auto id = p.optional_string("id");
+  if (id && !valid_job_id(*id))
+    throw rpc::invalid_params("/id", "expected 1 to 64 of [A-Za-z0-9._-]");
+  const auto submission = ctx.jobs.submit(scene, static_cast<int>(priority), std::move(id));
+  json out = job_json(submission.job);
+  out["created"] = submission.created;
+  return out;
+}
+
+json list(const MethodContext& ctx, const json& params) {
+  const Params p(params, {"state", "limit"});
+  std::optional<JobState> state;
+  if (const auto text = p.optional_string("state")) {
+    state = parse_state(*text);
+    if (!state) {
+      throw rpc::invalid_params("/state",
+                                "expected queued, running, succeeded, failed or cancelled");
+    }
+  }
+  const auto limit = p.optional_int("limit", 1, 10000).value_or(1000);
+  json jobs = json::array();
+  for (const JobRecord& job : ctx.jobs.store().list(state, limit)) jobs.push_back(job_json(job));
+  return {{"jobs", std::move(jobs)}};
+}
+
+json cancel(const MethodContext& ctx, const json& params) {
+  authorize(ctx, params, "job.cancel");
+  const JobRecord job = ctx.jobs.cancel(Params(params, {"id"}).string("id"));
+  json out = job_json(job);
+  out["cancel_requested"] = !is_terminal(job.state);
+  return out;
+}
+
+json watch(const MethodContext& ctx, const json& params, Connection& caller) {
+  const Params p(params, {"id", "from_seq"});
+  const JobRecord job = ctx.jobs.get(p.string("id"));
+  const auto from_seq = p.optional_int("from_seq", 0, kMaxInt).value_or(0);
+  caller.watch(job.id, from_seq);
+  return {{"id", job.id}, {"state", to_string(job.state)}, {"from_seq", from_seq}};
+}
+
+json result(const MethodContext& ctx, const json& params) {
+  const JobRecord job = ctx.jobs.get(Params(params, {"id"}).string("id"));
+  if (!is_terminal(job.state)) {
+    throw rpc::Error(rpc::code::job_not_finished, rpc::message_for(rpc::code::job_not_finished),
+                     json{{"path", "/id"},
+                          {"reason", "job is " + std::string(to_string(job.state))},
+                          {"state", to_string(job.state)}});
+  }
+  json out{{"id", job.id}, {"state", to_string(job.state)}};
+  if (!job.error.empty()) out["error"] = job.error;
+  if (!job.summary.empty()) out["summary"] = json::parse(job.summary);
+  return out;
+}
+
+}  // namespace
+
+void add_methods(Dispatcher& d, const MethodContext& ctx) {
+  // Methods keep a pointer to the context, which main() keeps alive while the server runs.
+  const MethodContext* c = &ctx;
+  d.add("server.info", [c](const json& params, Connection&) {
+    Params(params, {});
+    return server_info(*c);
+  });
+  d.add("scene.validate", [c](const json& params, Connection&) {
+    return json{
+        {"scene", protocol::describe(c->jobs.validate(Params(params, {"scene"}).object("scene")))}};
+  });
+  d.add("job.submit", [c](const json& params, Connection&) { return submit(*c, params); });
+  d.add("job.status", [c](const json& params, Connection&) {
+    return job_json(c->jobs.get(Params(params, {"id"}).string("id")));
+  });
+  d.add("job.list", [c](const json& params, Connection&) { return list(*c, params); });
+  d.add("job.cancel", [c](const json& params, Connection&) { return cancel(*c, params); });
+  d.add("job.watch",
+        [c](const json& params, Connection& caller) { return watch(*c, params, caller); });
+  d.add("job.result", [c](const json& params, Connection&) { return result(*c, params); });
+}
+
+}  // namespace grainstorm::server

@@ -1,0 +1,39 @@
+#include "notifications.hpp"
+
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "grainstorm/protocol/rpc.hpp"
+
+namespace grainstorm::server {
+namespace {
+
+using nlohmann::json;
+
+SharedLine line_of(const json& message) {
+  return std::make_shared<const std::string>(message.dump() + "\n");
+}
+
+}  // namespace
+
+SharedLine frame_line(const std::string& job_id, std::string_view frame_json) {
+  std::string line = R"({"jsonrpc":"2.0","method":"job.frame","params":{"id":)";
+  line += json(job_id).dump();
+  line += R"(,"frame":)";
+  line += frame_json;
+  line += "}}\n";
+  return std::make_shared<const std::string>(std::move(line));
+}
+
+SharedLine state_line(const std::string& job_id, JobState state, const std::string& error) {
+  json params{{"id", job_id}, {"state", to_string(state)}};
+  if (!error.empty()) params["error"] = error;
+  return line_of(protocol::rpc::notification("job.state", std::move(params)));
+}
+
+SharedLine gap_line(const std::string& job_id, std::int64_t from_seq, std::int64_t to_seq) {
+  return line_of(protocol::rpc::notification(
+      "job.gap", {{"id", job_id}, {"from_seq", from_seq}, {"to_seq", to_seq}}));
+}
+
+}  // namespace grainstorm::server

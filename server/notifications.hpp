@@ -1,0 +1,20 @@
+// The NDJSON lines of the job.* notifications, encoded once and shared between watchers.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "frame_hub.hpp"
+#include "job.hpp"
+
+namespace grainstorm::server {
+
+// job.frame {id, frame}; `frame_json` is spliced in as stored, never re-encoded.
+SharedLine frame_line(const std::string& job_id, std::string_view frame_json);
+// job.state {id, state, error?}
+SharedLine state_line(const std::string& job_id, JobState state, const std::string& error);
+// job.gap {id, from_seq, to_seq}: frames in [from_seq, to_seq] were dropped for this watcher.
+SharedLine gap_line(const std::string& job_id, std::int64_t from_seq, std::int64_t to_seq);
+
+}  // namespace grainstorm::server

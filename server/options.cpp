@@ -1,0 +1,65 @@
+#include "options.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace grainstorm::server {
+
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("--listen", o.listen, "Address to listen on (loopback unless you mean it)")
+      ->capture_default_str();
+  app.add_option("--port", o.port, "JSON-RPC TCP port; 0 picks a free one (printed on stdout)")
+      ->capture_default_str();
+  app.add_option("--workers", o.workers, "Simulation worker threads (0: hardware threads)")
+      ->capture_default_str();
+  app.add_option("--io-threads", o.io_threads, "Threads serving connections")
+      ->check(CLI::Range(1u, 64u))
+      ->capture_default_str();
+  app.add_option("--data", o.data, "Directory of the job store (SQLite, created if missing)")
+      ->capture_default_str();
+  app.add_option("--token-file", o.token_file,
+                 "File holding a shared token that job.submit and job.cancel must present")
+      ->check(CLI::ExistingFile);
+  app.add_option("--max-connections", o.max_connections, "Open connections at most")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--queue-limit", o.queue_capacity, "Queued jobs at most; more is 'queue full'")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-line-bytes", o.session.max_line_bytes, "Longest request line accepted")
+      ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30))
+      ->capture_default_str();
+  app.add_option("--stream-buffer-bytes", o.session.stream_buffer_bytes,
+                 "Bytes queued to one slow client before its frames are dropped (job.gap)")
+      ->check(CLI::Range(std::size_t{4096}, std::size_t{1} << 30))
+      ->capture_default_str();
+  app.add_option("--max-watches", o.session.max_watches, "Jobs one connection may watch at once")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-grains", o.jobs.max_grains, "Largest scene accepted, in grains")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-steps", o.jobs.max_steps, "Longest run accepted, in steps")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+}
+
+std::string read_token(const std::string& file) {
+  if (file.empty()) return {};
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read token file " + file);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string token = text.str();
+  const auto end = token.find_last_not_of(" \t\r\n");
+  token.erase(end == std::string::npos ? 0 : end + 1);
+  token.erase(0, token.find_first_not_of(" \t\r\n"));
+  if (token.empty()) throw std::runtime_error("token file " + file + " is empty");
+  return token;
+}
+
+}  // namespace grainstorm::server

@@ -1,0 +1,34 @@
+// grainstormd's command line.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "job_manager.hpp"
+#include "session.hpp"
+
+namespace grainstorm::server {
+
+struct Options {
+  std::string listen = "127.0.0.1";
+  unsigned short port = 7878;
+  unsigned workers = 0;  // 0: one per hardware thread
+  unsigned io_threads = 2;
+  std::string data = "grainstorm-data";
+  std::string token_file;
+  std::size_t max_connections = 256;
+  std::size_t queue_capacity = 1000;
+  SessionLimits session;
+  JobLimits jobs;
+  std::string log_level = "info";
+};
+
+// Registers every flag on `app`, bound to `options`.
+void add_options(CLI::App& app, Options& options);
+
+// The token from --token-file, trimmed; empty when no file is given. Throws when unreadable.
+std::string read_token(const std::string& file);
+
+}  // namespace grainstorm::server
