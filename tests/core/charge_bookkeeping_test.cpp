@@ -38,6 +38,7 @@ TEST(ChargeBookkeeping, ShareWithoutFloorOrRemovalKeepsTotal) {
   s.effects.levitation_removal.reset();
   s.effects.vibrating_floor = VibratingFloor{};
   s.run.steps = 20000;
+  s.run.warmup_steps = 0;
   Simulation sim(s);
   LedgerChecker checker(sim);
   const Summary summary = sim.run(checker);

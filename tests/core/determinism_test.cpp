@@ -12,6 +12,7 @@ namespace {
 
 std::vector<std::string> frames_of(Scene s) {
   s.run.steps = 20000;
+  s.run.warmup_steps = 5000;
   Simulation sim(s);
   test::Recorder rec;
   sim.run(rec);

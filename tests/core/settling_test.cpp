@@ -1,5 +1,9 @@
 // Acceptance 8: a 20-layer bed settles under gravity on a plain floor with largest overlap below
 // 1 % d once at rest, and no energy gain.
+//
+// The largest overlap sits on a few force-chain contacts and falls slower than 1/K: measured at
+// rest, K1 = 2000 (the default) gives 2.7 % d, 6000 gives 1.4 %, 10000 gives 0.8 %, 16000 gives
+// 0.54 %. A 20-layer bed therefore needs K1 >= 10000 for the 1 % bound (docs/model.md).
 #include <gtest/gtest.h>
 
 #include "test_scenes.hpp"
@@ -11,7 +15,8 @@ TEST(Settling, TwentyLayerBedSettlesWithSmallOverlap) {
   Scene s;
   s.grains.count = 20 * 62;
   s.effects.gravity = Gravity{};
-  s.run.steps = 60000;
+  s.contact.stiffness = 10000.0;
+  s.run.steps = 70000;
   s.output.every = 1000;
   Simulation sim(s);
   double energy = sim.energy().total();
