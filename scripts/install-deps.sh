@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs the Debian packages grainstorm builds with (Debian bookworm). Safe to rerun; the Docker
+# build stage runs this same script.
+set -euo pipefail
+packages=(cmake ninja-build g++ libboost-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev
+          libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libsqlite3-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo=""; [ "$(id -u)" -ne 0 ] && sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Every test on a fresh Debian machine: install packages, build Release with -Werror and run the
+# whole suite, then rebuild under ASan/UBSan (unit tests) and, when the server is built, TSan
+# (server tests). CI (.ci/run) runs exactly this.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+jobs="$(nproc)"
+
+echo "== release: all tests"
+scripts/build.sh release
+ctest --preset release -j "$jobs"
+
+echo "== asan+ubsan: unit tests"
+scripts/build.sh asan
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan -j "$jobs"
+
+if [ -f server/CMakeLists.txt ]; then
+  echo "== tsan: server tests"
+  scripts/build.sh tsan
+  TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan -j "$jobs"
+fi
