@@ -88,7 +88,6 @@ std::int64_t count_from_layers(const Value& v, const Box& box) {
 }
 
 Grains parse_grains(const ObjectReader& top, const Box& box) {
-  if (!top.has("grains")) throw ValidationError("/grains", "required");
   const ObjectReader o =
       top.required("grains").object({"count", "layers", "initial", "polydispersity"});
   exclusive(o, "count", "layers");
