@@ -3,7 +3,11 @@ include(GoogleTest)
 
 # Every test area registers its tests with a label: `unit` (fast, also run under ASan/UBSan),
 # `physics` (longer acceptance runs, Release only), `server` (real daemon over sockets).
-foreach(area core protocol cli server)
+set(test_areas core protocol cli)
+if(GRAINSTORM_BUILD_SERVER)
+  list(APPEND test_areas server)
+endif()
+foreach(area ${test_areas})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -17,7 +17,7 @@ gtest_discover_tests(core_unit_tests PROPERTIES LABELS unit)
 # Acceptance runs of whole beds: Release only (seconds each there, minutes under sanitizers).
 add_executable(core_physics_tests
   restitution_test.cpp energy_test.cpp charge_bookkeeping_test.cpp determinism_test.cpp
-  settling_test.cpp)
+  settling_test.cpp paper_beds_test.cpp)
 target_link_libraries(core_physics_tests PRIVATE core_test_support grainstorm_protocol
                                                  grainstorm_warnings)
 gtest_discover_tests(core_physics_tests PROPERTIES LABELS physics)

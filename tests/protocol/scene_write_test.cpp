@@ -60,6 +60,17 @@ TEST(SceneWrite, ExplicitGrainsStayExplicit) {
   expect_round_trip(s);
 }
 
+TEST(SceneWrite, LayersAndTimeAreWrittenAsCountAndSteps) {
+  const Scene s =
+      parse_scene(json::parse(R"({"grains": {"layers": 2}, "run": {"time": 1, "dt": 0.01}})"));
+  const json j = to_json(s);
+  EXPECT_EQ(j["grains"]["count"], 124);
+  EXPECT_FALSE(j["grains"].contains("layers"));
+  EXPECT_EQ(j["run"]["steps"], 100);
+  EXPECT_FALSE(j["run"].contains("time"));
+  expect_round_trip(s);
+}
+
 TEST(SceneWrite, DescribeAddsDerivedValues) {
   const Scene s = parse_scene(json::parse(R"({"grains": {"count": 62}, "run": {"steps": 100}})"));
   const json d = describe(s);

@@ -1,0 +1,26 @@
+# grainstormd's tests. `unit`: its parts in-process (also under ASan); `server`: a real daemon
+# driven over TCP (the tsan preset runs these).
+add_executable(server_unit_tests
+  line_framer_test.cpp
+  dispatcher_test.cpp
+  job_queue_test.cpp
+  job_store_test.cpp)
+target_link_libraries(server_unit_tests PRIVATE grainstorm_server GTest::gtest_main
+                      grainstorm_warnings)
+gtest_discover_tests(server_unit_tests PROPERTIES LABELS "unit;server")
+
+add_executable(server_daemon_tests
+  daemon.cpp
+  rpc_socket.cpp
+  ../cli/cli_process.cpp
+  jobs_test.cpp
+  protocol_errors_test.cpp
+  streaming_test.cpp
+  durability_test.cpp)
+target_include_directories(server_daemon_tests PRIVATE ../cli)
+target_compile_definitions(server_daemon_tests PRIVATE
+  GRAINSTORMD="$<TARGET_FILE:grainstormd>" GRAINSTORM_CLI="$<TARGET_FILE:grainstorm>")
+target_link_libraries(server_daemon_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main
+                      Threads::Threads grainstorm_warnings)
+add_dependencies(server_daemon_tests grainstormd grainstorm)
+gtest_discover_tests(server_daemon_tests PROPERTIES LABELS server TIMEOUT 120)

@@ -1,0 +1,50 @@
+// A real grainstormd process for a test: its own --data directory, an ephemeral port, stderr kept
+// in a file that a failing test prints.
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace grainstorm::server_test {
+
+// A directory removed when the test ends.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+class Daemon {
+ public:
+  // Starts `grainstormd --port 0 --data DATA args...` and waits for its "listening" line.
+  Daemon(const std::filesystem::path& data, std::vector<std::string> args = {});
+  ~Daemon();  // SIGTERM and wait, if still running
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  unsigned short port() const { return port_; }
+  pid_t pid() const { return pid_; }
+
+  // SIGTERM, then the exit status (-1 if killed by a signal or not gone within `limit`).
+  int terminate(std::chrono::milliseconds limit = std::chrono::seconds(10));
+  void kill9();
+  long rss_kib() const;  // resident memory, from /proc
+  std::string log() const;
+
+ private:
+  std::filesystem::path dir_;
+  pid_t pid_ = -1;
+  unsigned short port_ = 0;
+};
+
+}  // namespace grainstorm::server_test

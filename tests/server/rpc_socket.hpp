@@ -1,0 +1,58 @@
+// A test's TCP connection to grainstormd: raw lines out, JSON messages in, with timeouts.
+#pragma once
+
+#include <chrono>
+#include <deque>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+namespace grainstorm::server_test {
+
+using namespace std::chrono_literals;
+
+class RpcSocket {
+ public:
+  explicit RpcSocket(unsigned short port, int receive_buffer_bytes = 0);
+  ~RpcSocket();
+  RpcSocket(const RpcSocket&) = delete;
+  RpcSocket& operator=(const RpcSocket&) = delete;
+
+  void send_raw(const std::string& bytes);
+  void send_line(const nlohmann::json& message) { send_raw(message.dump() + "\n"); }
+
+  // The next message (response or notification) in arrival order; nullopt on timeout or EOF.
+  std::optional<nlohmann::json> next(std::chrono::milliseconds timeout = 10s);
+  // Sends a request and returns its response; notifications that arrive first are kept for
+  // next_notification().
+  nlohmann::json call(const std::string& method, nlohmann::json params = nlohmann::json::object());
+  // The result of call(), failing the test on an error response.
+  nlohmann::json result(const std::string& method,
+                        nlohmann::json params = nlohmann::json::object());
+  std::optional<nlohmann::json> next_notification(std::chrono::milliseconds timeout = 10s);
+
+  bool closed_by_peer(std::chrono::milliseconds timeout = 5s);
+
+ private:
+  std::optional<std::string> read_line(std::chrono::milliseconds timeout);
+
+  int fd_ = -1;
+  std::string buffer_;
+  std::deque<nlohmann::json> notifications_;
+  int next_id_ = 1;
+};
+
+// Watches a job and collects its stream until the terminal job.state.
+struct Stream {
+  std::vector<nlohmann::json> frames;  // params.frame of each job.frame, in arrival order
+  std::vector<nlohmann::json> gaps;    // params of each job.gap
+  std::string state;                   // the terminal state; empty if none arrived
+};
+Stream watch_to_end(RpcSocket& socket, const std::string& id, std::int64_t from_seq = 0,
+                    std::chrono::milliseconds timeout = 60s);
+
+// Polls job.status until the job is in `state`, or fails the test after `timeout`.
+nlohmann::json wait_for_state(RpcSocket& socket, const std::string& id, const std::string& state,
+                              std::chrono::milliseconds timeout = 20s);
+
+}  // namespace grainstorm::server_test
