@@ -1,5 +1,8 @@
-// What the effects of a paper bed cost: the full scene against the same bed without charging,
-// field and removal (no charge tracked at all), run alternately so both see the same machine.
+// What the effects of a paper bed cost, run alternately so all variants see the same machine:
+//   bare      gravity and splash floor only: no charge arrays, no charge code in the pair loop
+//   charging  bare + charging: the same trajectories as bare (no field), so the difference is
+//             exactly the cost of tracking charge
+//   full      the scene as given (field and removal change the dynamics, so this compares beds)
 // Usage: effect_cost [SCENE.json] [STEPS] [REPEATS]
 #include <algorithm>
 #include <chrono>
@@ -44,16 +47,24 @@ int main(int argc, char** argv) {
   bare.effects.charging.reset();
   bare.effects.field.reset();
   bare.effects.levitation_removal.reset();
+  grainstorm::Scene charging = bare;
+  charging.effects.charging = full.effects.charging.value_or(grainstorm::Charging{});
 
-  std::vector<double> with, without;
+  const std::vector<std::pair<const char*, const grainstorm::Scene*>> variants = {
+      {"bare", &bare}, {"charging", &charging}, {"full", &full}};
+  std::vector<std::vector<double>> rates(variants.size());
   for (int r = 0; r < repeats; ++r) {
-    with.push_back(particle_steps_per_second(full));
-    without.push_back(particle_steps_per_second(bare));
+    for (std::size_t v = 0; v < variants.size(); ++v) {
+      rates[v].push_back(particle_steps_per_second(*variants[v].second));
+    }
   }
-  std::printf("scene %s, %lld grains, %lld steps, %d alternating repeats (median)\n",
-              full.name.c_str(), static_cast<long long>(full.grains.count),
-              static_cast<long long>(full.run.steps), repeats);
-  std::printf("  with charging+field+removal  %.4g particle-steps/s\n", median(with));
-  std::printf("  without (gravity+floor only) %.4g particle-steps/s\n", median(without));
-  std::printf("  ratio without/with           %.3f\n", median(without) / median(with));
+  std::printf("scene %s, %lld grains, %lld steps, %d alternating repeats\n", full.name.c_str(),
+              static_cast<long long>(full.grains.count), static_cast<long long>(full.run.steps),
+              repeats);
+  const double baseline = median(rates[0]);
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const auto [lo, hi] = std::minmax_element(rates[v].begin(), rates[v].end());
+    std::printf("  %-9s %.4g particle-steps/s (median; range %.4g-%.4g)  bare/this = %.3f\n",
+                variants[v].first, median(rates[v]), *lo, *hi, baseline / median(rates[v]));
+  }
 }
