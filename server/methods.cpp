@@ -69,6 +69,7 @@ json server_info(const MethodContext& ctx) {
           {"queued", ctx.jobs.queued()},
           {"running", ctx.jobs.running()},
           {"connections", ctx.connections()},
+          {"watchers", ctx.jobs.hub().watchers()},
           {"auth", !ctx.token.empty()},
           {"limits",
            {{"max_connections", o.max_connections},

@@ -102,7 +102,7 @@ void Session::write_next() {
 
 void Session::on_write(const boost::system::error_code& ec) {
   writing_ = false;
-  if (ec) {
+  if (ec || closed_) {
     shut();
     return;
   }
@@ -117,8 +117,7 @@ void Session::shut() {
   closed_ = true;
   for (const auto& [job_id, watch] : watches_) jobs_.hub().unsubscribe(job_id, this);
   watches_.clear();
-  outbox_.clear();
-  outbox_bytes_ = 0;
+  // The outbox stays: a write in flight still reads its front line until its handler runs.
   boost::system::error_code ignored;
   socket_.shutdown(Socket::shutdown_both, ignored);
   socket_.close(ignored);

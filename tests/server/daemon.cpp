@@ -119,6 +119,8 @@ long Daemon::rss_kib() const {
   return -1;
 }
 
-std::string Daemon::log() const { return slurp(dir_ / "daemon.log"); }
+std::string Daemon::log() const {
+  return slurp(dir_ / "daemon.log");
+}
 
 }  // namespace grainstorm::server_test

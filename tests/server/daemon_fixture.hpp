@@ -22,7 +22,9 @@ class DaemonTest : public ::testing::Test {
     return std::make_unique<RpcSocket>(daemon->port(), receive_buffer_bytes);
   }
   void TearDown() override {
-    if (daemon && daemon->pid() > 0) EXPECT_EQ(daemon->terminate(), 0);
+    if (daemon && daemon->pid() > 0) {
+      EXPECT_EQ(daemon->terminate(), 0);
+    }
     if (HasFailure() && daemon) std::cerr << "--- grainstormd log ---\n" << daemon->log();
   }
 

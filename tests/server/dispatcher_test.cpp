@@ -22,10 +22,10 @@ class DispatcherTest : public ::testing::Test {
       ++calls;
       return params;
     });
-    dispatcher.add("fail", [](const json&, Connection&) -> json {
-      throw rpc::invalid_params("/x", "bad x");
-    });
-    dispatcher.add("crash", [](const json&, Connection&) -> json { throw std::logic_error("boom"); });
+    dispatcher.add(
+        "fail", [](const json&, Connection&) -> json { throw rpc::invalid_params("/x", "bad x"); });
+    dispatcher.add("crash",
+                   [](const json&, Connection&) -> json { throw std::logic_error("boom"); });
   }
   std::optional<json> handle(const std::string& line) { return dispatcher.handle_line(line, conn); }
   static int code(const json& response) { return response.at("error").at("code"); }
@@ -46,12 +46,16 @@ TEST_F(DispatcherTest, SpecErrorCodes) {
   EXPECT_EQ(code(*handle("{nope")), rpc::code::parse_error);
   EXPECT_EQ(code(*handle("42")), rpc::code::invalid_request);
   EXPECT_EQ(code(*handle("[]")), rpc::code::invalid_request);
-  EXPECT_EQ(code(*handle(R"({"jsonrpc":"1.0","id":1,"method":"echo"})")), rpc::code::invalid_request);
-  EXPECT_EQ(code(*handle(R"({"jsonrpc":"2.0","id":{},"method":"echo"})")), rpc::code::invalid_request);
-  EXPECT_EQ(code(*handle(R"({"jsonrpc":"2.0","id":1,"method":"nope"})")), rpc::code::method_not_found);
+  EXPECT_EQ(code(*handle(R"({"jsonrpc":"1.0","id":1,"method":"echo"})")),
+            rpc::code::invalid_request);
+  EXPECT_EQ(code(*handle(R"({"jsonrpc":"2.0","id":{},"method":"echo"})")),
+            rpc::code::invalid_request);
+  EXPECT_EQ(code(*handle(R"({"jsonrpc":"2.0","id":1,"method":"nope"})")),
+            rpc::code::method_not_found);
   EXPECT_EQ(code(*handle(R"({"jsonrpc":"2.0","id":1,"method":"echo","params":[1]})")),
             rpc::code::invalid_params);
-  EXPECT_EQ(code(*handle(R"({"jsonrpc":"2.0","id":1,"method":"crash"})")), rpc::code::internal_error);
+  EXPECT_EQ(code(*handle(R"({"jsonrpc":"2.0","id":1,"method":"crash"})")),
+            rpc::code::internal_error);
 }
 
 TEST_F(DispatcherTest, InvalidParamsCarryPathAndReason) {

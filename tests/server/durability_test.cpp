@@ -12,7 +12,8 @@ using nlohmann::json;
 TEST_F(DaemonTest, KillNineAndRestartLoseNothingAndRerunTheRunningJob) {
   start({"--workers", "1"});
   auto client = connect();
-  const std::string done = client->result("job.submit", {{"scene", tiny_scene(1, 2000, 100)}}).at("id");
+  const std::string done =
+      client->result("job.submit", {{"scene", tiny_scene(1, 2000, 100)}}).at("id");
   const Stream before = watch_to_end(*client, done);
   ASSERT_EQ(before.state, "succeeded");
   const json summary = client->result("job.result", {{"id", done}}).at("summary");
@@ -20,7 +21,8 @@ TEST_F(DaemonTest, KillNineAndRestartLoseNothingAndRerunTheRunningJob) {
   wait_for_state(*client, running, "running");
   std::vector<std::string> queued;
   for (std::uint64_t seed : {2, 3}) {
-    queued.push_back(client->result("job.submit", {{"scene", tiny_scene(seed, 500, 100)}}).at("id"));
+    queued.push_back(
+        client->result("job.submit", {{"scene", tiny_scene(seed, 500, 100)}}).at("id"));
   }
   client.reset();
   daemon->kill9();

@@ -21,7 +21,9 @@ struct LocalRun {
 LocalRun run_locally(const json& scene) {
   const cli_test::Scratch scratch;
   const auto file = scratch.write("scene.json", scene.dump());
-  const auto out = cli_test::run(scratch, {"run", file.string(), "--out", "out", "--json"});
+  const auto out_dir = scratch.dir() / "out";
+  const auto out =
+      cli_test::run(scratch, {"run", file.string(), "--out", out_dir.string(), "--json"});
   EXPECT_EQ(out.exit_code, 0) << out.err;
   LocalRun run;
   for (const auto& line : cli_test::lines(scratch.read("out/frames.jsonl"))) {
@@ -99,7 +101,8 @@ TEST_F(DaemonTest, CancelQueuedAndRunningJobsAndTheWorkerIsFreeWithinOneSecond) 
   watcher->result("job.watch", {{"id", running}, {"from_seq", 1000000}});
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(client->result("job.cancel", {{"id", running}}).at("cancel_requested"), true);
-  const std::string next = client->result("job.submit", {{"scene", tiny_scene(3, 500, 100)}}).at("id");
+  const std::string next =
+      client->result("job.submit", {{"scene", tiny_scene(3, 500, 100)}}).at("id");
   wait_for_state(*client, next, "succeeded", std::chrono::seconds(1));
   const auto elapsed = std::chrono::steady_clock::now() - t0;
   EXPECT_LT(elapsed, std::chrono::seconds(1));
@@ -118,7 +121,8 @@ TEST_F(DaemonTest, HigherPriorityRunsFirstThenSubmissionOrder) {
   std::vector<std::string> ids;
   for (const int priority : {-1, 0, 5, 0}) {
     const json scene = tiny_scene(static_cast<std::uint64_t>(10 + ids.size()), 300, 100);
-    ids.push_back(client->result("job.submit", {{"scene", scene}, {"priority", priority}}).at("id"));
+    ids.push_back(
+        client->result("job.submit", {{"scene", scene}, {"priority", priority}}).at("id"));
   }
   client->result("job.cancel", {{"id", blocker}});
   std::vector<std::pair<double, std::string>> starts;
@@ -142,7 +146,8 @@ TEST_F(DaemonTest, AClientChosenIdMakesSubmitIdempotent) {
   EXPECT_EQ(first.at("id"), "bed-5");
   EXPECT_TRUE(first.at("created").get<bool>());
   EXPECT_FALSE(again.at("created").get<bool>());
-  const json other = client->call("job.submit", {{"scene", tiny_scene(6, 300, 100)}, {"id", "bed-5"}});
+  const json other =
+      client->call("job.submit", {{"scene", tiny_scene(6, 300, 100)}, {"id", "bed-5"}});
   EXPECT_EQ(other.at("error").at("code"), -32006);
   wait_for_state(*client, "bed-5", "succeeded");
   const json jobs = client->result("job.list", {{"state", "succeeded"}}).at("jobs");

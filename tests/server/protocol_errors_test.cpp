@@ -10,7 +10,9 @@ namespace {
 
 using nlohmann::json;
 
-int error_code(const json& response) { return response.at("error").at("code").get<int>(); }
+int error_code(const json& response) {
+  return response.at("error").at("code").get<int>();
+}
 
 json next_response(RpcSocket& socket) {
   auto m = socket.next();
@@ -105,11 +107,11 @@ TEST_F(DaemonTest, SceneAndConnectionLimitsAreClearErrors) {
   EXPECT_EQ(grains.at("error").at("data").at("path"), "/scene/grains/count");
   json small = tiny_scene(1, 5000, 100);
   small["grains"]["count"] = 5;
-  small["box"] = {{"x", 2}, {"y", 2}, {"sides", "periodic"}};
+  small["box"] = {{"x", 3}, {"y", 3}, {"sides", "periodic"}};
   const json steps = client->call("scene.validate", {{"scene", small}});
   EXPECT_EQ(error_code(steps), -32004);
   EXPECT_EQ(steps.at("error").at("data").at("path"), "/scene/run/steps");
-  small["run"]["steps"] = 1000;
+  small["run"] = {{"steps", 1000}, {"warmup_steps", 250}};
   EXPECT_TRUE(client->result("scene.validate", {{"scene", small}}).at("scene").contains("derived"));
 
   auto second = connect();

@@ -32,7 +32,9 @@ RpcSocket::RpcSocket(unsigned short port, int receive_buffer_bytes) {
   }
 }
 
-RpcSocket::~RpcSocket() { ::close(fd_); }
+RpcSocket::~RpcSocket() {
+  ::close(fd_);
+}
 
 void RpcSocket::send_raw(const std::string& bytes) {
   std::size_t sent = 0;

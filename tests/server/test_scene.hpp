@@ -24,6 +24,8 @@ inline nlohmann::json tiny_scene(std::uint64_t seed = 1, std::int64_t steps = 20
 
 // Long enough to still be running when a test acts on it (about 1.5 us per step here), yet it
 // stops at once when cancelled.
-inline nlohmann::json long_scene(std::uint64_t seed = 1) { return tiny_scene(seed, 20000000, 1000); }
+inline nlohmann::json long_scene(std::uint64_t seed = 1) {
+  return tiny_scene(seed, 20000000, 1000);
+}
 
 }  // namespace grainstorm::server_test
