@@ -3,6 +3,7 @@
 // contact history survives neighbour-list rebuilds.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <utility>
@@ -46,7 +47,33 @@ struct GrainState {
     inv_mass[i] = 1.0 / mass[i];
   }
 
+  // `scratch` keeps its capacity between calls, so reordering every rebuild allocates nothing.
+  template <class T>
+  static void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order,
+                      std::vector<T>& scratch) {
+    scratch.resize(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
+    std::copy(v.begin() + static_cast<std::ptrdiff_t>(order.size()), v.end(),
+              scratch.begin() + static_cast<std::ptrdiff_t>(order.size()));
+    v.swap(scratch);
+  }
+
   std::int64_t net_charge(std::int64_t i) const { return top[i] + bottom[i]; }
+
+  // Reorders the active slots: new slot k holds what old slot order[k] held.
+  void permute_active(const std::vector<std::uint32_t>& order) {
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass}) {
+      permute(*v, order, scratch_real_);
+    }
+    permute(id, order, scratch_id_);
+    if (charged()) {
+      permute(top, order, scratch_charge_);
+      permute(bottom, order, scratch_charge_);
+    }
+    for (auto& h : wall_history) {
+      if (!h.empty()) permute(h, order, scratch_real_);
+    }
+  }
 
   void swap_slots(std::int64_t a, std::int64_t b) {
     for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass}) {
@@ -61,6 +88,10 @@ struct GrainState {
       std::swap(bottom[a], bottom[b]);
     }
   }
+ private:
+  std::vector<double> scratch_real_;
+  std::vector<std::uint32_t> scratch_id_;
+  std::vector<std::int64_t> scratch_charge_;
 };
 
 }  // namespace grainstorm

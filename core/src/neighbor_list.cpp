@@ -10,6 +10,11 @@ std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
   if (a > b) std::swap(a, b);
   return (std::uint64_t{a} << 32) | b;
 }
+
+// Half stencil: (dx, dy, dz) with dz > 0, or dz == 0 and dy > 0, or dz == dy == 0 and dx > 0.
+constexpr int kForward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
+                                 {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
+                                 {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
 }  // namespace
 
 NeighborList::NeighborList(double lx, double ly, bool periodic, double skin, double max_diameter)
@@ -24,12 +29,16 @@ NeighborList::NeighborList(double lx, double ly, bool periodic, double skin, dou
 
 bool NeighborList::stale(const GrainState& g) const {
   if (static_cast<std::int64_t>(x0_.size()) != g.active) return true;
-  const double limit = 0.25 * skin_ * skin_;
+  double first = 0.0, second = 0.0;  // the two largest squared displacements
   for (std::int64_t i = 0; i < g.active; ++i) {
     const double dx = g.x[i] - x0_[i], dy = g.y[i] - y0_[i], dz = g.z[i] - z0s_[i];
-    if (dx * dx + dy * dy + dz * dz > limit) return true;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    if (d2 > second) {
+      second = std::min(d2, first);
+      first = std::max(d2, first);
+    }
   }
-  return false;
+  return std::sqrt(first) + std::sqrt(second) > skin_;
 }
 
 void NeighborList::wrap(GrainState& g) const {
@@ -43,7 +52,7 @@ void NeighborList::wrap(GrainState& g) const {
   }
 }
 
-void NeighborList::bin(const GrainState& g) {
+void NeighborList::sort_into_cells(GrainState& g) {
   const std::int64_t n = g.active;
   double zmin = 0.0, zmax = 0.0;
   if (n > 0) {
@@ -74,91 +83,129 @@ void NeighborList::bin(const GrainState& g) {
     ++cell_start_[cell_of_[i] + 1];
   }
   for (std::int64_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_items_.resize(static_cast<std::size_t>(n));
+  order_.resize(static_cast<std::size_t>(n));
   std::vector<std::int64_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::int64_t i = 0; i < n; ++i)
-    cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::int64_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  g.permute_active(order_);
+  for (std::int64_t c = 0; c < ncells; ++c) {
+    std::fill(cell_of_.begin() + cell_start_[c], cell_of_.begin() + cell_start_[c + 1], c);
+  }
 }
 
 void NeighborList::collect_touching() {
   touching_.clear();
   for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
     for (std::int64_t k = start_[i]; k < start_[i + 1]; ++k) {
-      if (history_[k] > 0.0)
+      if (history_[k] > 0.0) {
         touching_.push_back({pair_key(id0_[i], id0_[neighbor_[k]]), history_[k]});
+      }
     }
   }
   std::sort(touching_.begin(), touching_.end(),
             [](const Touching& a, const Touching& b) { return a.key < b.key; });
 }
 
-double NeighborList::carried_history(const GrainState& g, std::int64_t i, std::int64_t j) const {
-  if (touching_.empty()) return 0.0;
-  const std::uint64_t key = pair_key(g.id[i], g.id[j]);
+double NeighborList::carried_history(std::uint32_t id_a, std::uint32_t id_b) const {
+  const std::uint64_t key = pair_key(id_a, id_b);
   const auto it = std::lower_bound(touching_.begin(), touching_.end(), key,
                                    [](const Touching& t, std::uint64_t k) { return t.key < k; });
   return (it != touching_.end() && it->key == key) ? it->history : 0.0;
 }
 
-void NeighborList::add_pairs_of(const GrainState& g, std::int64_t i) {
-  const int cx = cell_of_[i] % ncx_;
-  const int cy = (cell_of_[i] / ncx_) % ncy_;
-  const int cz = cell_of_[i] / (ncx_ * ncy_);
-  // The distinct neighbouring cells (fewer than 27 when the grid is narrow and periodic).
-  int cells[27];
-  int ncells = 0;
-  for (int dz = -1; dz <= 1; ++dz) {
-    const int z = cz + dz;
-    if (z < 0 || z >= ncz_) continue;
-    for (int dy = -1; dy <= 1; ++dy) {
-      int y = cy + dy;
-      if (periodic_) y = (y + ncy_) % ncy_;
-      if (y < 0 || y >= ncy_) continue;
-      for (int dx = -1; dx <= 1; ++dx) {
-        int x = cx + dx;
-        if (periodic_) x = (x + ncx_) % ncx_;
-        if (x < 0 || x >= ncx_) continue;
-        cells[ncells++] = (z * ncy_ + y) * ncx_ + x;
-      }
+int NeighborList::stencil(std::int64_t cell, std::array<Stencil, 13>& out) const {
+  const int cx = static_cast<int>(cell % ncx_);
+  const int cy = static_cast<int>((cell / ncx_) % ncy_);
+  const int cz = static_cast<int>(cell / (std::int64_t{ncx_} * ncy_));
+  int count = 0;
+  for (const auto& d : kForward) {
+    int x = cx + d[0], y = cy + d[1];
+    const int z = cz + d[2];
+    if (z >= ncz_) continue;
+    int sx = 0, sy = 0;
+    if (periodic_) {
+      // A neighbour cell across the seam holds images shifted by one box length.
+      if (x < 0) x += ncx_, sx = -1;
+      if (x >= ncx_) x -= ncx_, sx = 1;
+      if (y < 0) y += ncy_, sy = -1;
+      if (y >= ncy_) y -= ncy_, sy = 1;
+    } else if (x < 0 || x >= ncx_ || y < 0 || y >= ncy_) {
+      continue;
     }
+    out[count++] = {(std::int64_t{z} * ncy_ + y) * ncx_ + x,
+                    static_cast<std::uint8_t>((sx + 1) * 3 + (sy + 1))};
   }
-  std::sort(cells, cells + ncells);
-  ncells = static_cast<int>(std::unique(cells, cells + ncells) - cells);
+  return count;
+}
 
-  for (int c = 0; c < ncells; ++c) {
-    for (std::int64_t k = cell_start_[cells[c]]; k < cell_start_[cells[c] + 1]; ++k) {
-      const std::int64_t j = cell_items_[k];
-      if (j <= i) continue;
-      double dx = g.x[j] - g.x[i], dy = g.y[j] - g.y[i];
-      int sx = 0, sy = 0;
-      if (periodic_) {
-        sx = -static_cast<int>(std::nearbyint(dx / lx_));
-        sy = -static_cast<int>(std::nearbyint(dy / ly_));
-        dx += sx * lx_;
-        dy += sy * ly_;
+void NeighborList::find_pairs(const GrainState& g, std::int64_t begin, std::int64_t end,
+                              Part& part) const {
+  part.neighbor.clear();
+  part.image.clear();
+  part.history.clear();
+  part.count.assign(static_cast<std::size_t>(end - begin), 0);
+  const bool carry = !touching_.empty();
+  const auto consider = [&](std::int64_t i, std::int64_t j, std::uint8_t image) {
+    const double dx = g.x[j] + image_dx_[image] - g.x[i];
+    const double dy = g.y[j] + image_dy_[image] - g.y[i];
+    const double dz = g.z[j] - g.z[i];
+    const double touch = g.radius[i] + g.radius[j];
+    const double reach = touch + skin_;
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    if (d2 >= reach * reach) return false;
+    part.neighbor.push_back(static_cast<std::uint32_t>(j));
+    part.image.push_back(image);
+    // Only a pair that overlaps now can have been touching at the last force evaluation.
+    part.history.push_back(carry && d2 < touch * touch ? carried_history(g.id[i], g.id[j]) : 0.0);
+    return true;
+  };
+  std::array<Stencil, 13> near;
+  int stencils = 0;
+  std::int64_t cell = -1;
+  for (std::int64_t i = begin; i < end; ++i) {
+    if (cell_of_[i] != cell) {
+      cell = cell_of_[i];
+      stencils = stencil(cell, near);
+    }
+    std::int64_t& found = part.count[i - begin];
+    for (std::int64_t j = i + 1; j < cell_start_[cell + 1]; ++j) found += consider(i, j, 4);
+    for (int s = 0; s < stencils; ++s) {
+      for (std::int64_t j = cell_start_[near[s].cell]; j < cell_start_[near[s].cell + 1]; ++j) {
+        found += consider(i, j, near[s].image);
       }
-      const double dz = g.z[j] - g.z[i];
-      const double reach = g.radius[i] + g.radius[j] + skin_;
-      if (dx * dx + dy * dy + dz * dz >= reach * reach) continue;
-      neighbor_.push_back(static_cast<std::uint32_t>(j));
-      image_.push_back(static_cast<std::uint8_t>((sx + 1) * 3 + (sy + 1)));
-      history_.push_back(carried_history(g, i, j));
     }
   }
 }
 
-void NeighborList::rebuild(GrainState& g) {
+void NeighborList::gather(const std::vector<Part>& parts, std::int64_t active) {
+  std::size_t total = 0;
+  for (const auto& p : parts) total += p.neighbor.size();
+  neighbor_.resize(total);
+  image_.resize(total);
+  history_.resize(total);
+  start_.assign(static_cast<std::size_t>(active + 1), 0);
+  std::size_t at = 0;
+  std::int64_t slot = 0;
+  for (const auto& p : parts) {
+    std::copy(p.neighbor.begin(), p.neighbor.end(), neighbor_.begin() + static_cast<std::ptrdiff_t>(at));
+    std::copy(p.image.begin(), p.image.end(), image_.begin() + static_cast<std::ptrdiff_t>(at));
+    std::copy(p.history.begin(), p.history.end(), history_.begin() + static_cast<std::ptrdiff_t>(at));
+    at += p.neighbor.size();
+    for (std::int64_t c : p.count) {
+      start_[slot + 1] = start_[slot] + c;
+      ++slot;
+    }
+  }
+}
+
+void NeighborList::rebuild(GrainState& g, ThreadTeam& team) {
   collect_touching();
   wrap(g);
-  bin(g);
-  neighbor_.clear();
-  image_.clear();
-  history_.clear();
-  start_.assign(static_cast<std::size_t>(g.active + 1), 0);
-  for (std::int64_t i = 0; i < g.active; ++i) {
-    add_pairs_of(g, i);
-    start_[i + 1] = static_cast<std::int64_t>(neighbor_.size());
-  }
+  sort_into_cells(g);
+  parts_.resize(static_cast<std::size_t>(team.size()));
+  team.parallel_for(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
+    find_pairs(g, begin, end, parts_[part]);
+  });
+  gather(parts_, g.active);
   x0_.assign(g.x.begin(), g.x.begin() + g.active);
   y0_.assign(g.y.begin(), g.y.begin() + g.active);
   z0s_.assign(g.z.begin(), g.z.begin() + g.active);

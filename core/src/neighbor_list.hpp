@@ -1,14 +1,18 @@
 // Verlet list built from a cell list: every pair closer than r_i + r_j + skin, each once (half
-// list, CSR by the lower slot). Periodic in x and y when asked: positions are wrapped into the box
-// only at a rebuild and each pair stores its periodic image, so between rebuilds a pair straddling
-// the seam is the same pair with the same history. Rebuilt when some grain has moved more than
-// half the skin since the last build.
+// list, CSR by owner slot). At each rebuild the grains are reordered into cell order, so a cell's
+// grains are a contiguous range of slots (memory locality for the build and the force loop), and
+// pairs are found with a half stencil: the own cell plus 13 forward neighbours, each with its
+// periodic image known from the wrap, so no pair is tested twice and no rounding is needed.
+// Periodic in x and y when asked: positions are wrapped only at a rebuild and each pair keeps its
+// image, so between rebuilds a pair straddling the seam is the same pair with the same history.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "grain_state.hpp"
+#include "thread_team.hpp"
 
 namespace grainstorm {
 
@@ -16,10 +20,12 @@ class NeighborList {
  public:
   NeighborList(double lx, double ly, bool periodic, double skin, double max_diameter);
 
-  // True when the list no longer covers every contact.
+  // True when some pair may have come closer than the skin covers since the last build: the two
+  // largest displacements together exceed the skin (no pair can close by more than that sum).
   bool stale(const GrainState& g) const;
-  // Wraps positions (if periodic), rebuilds the list and carries the contact history over.
-  void rebuild(GrainState& g);
+  // Wraps positions (if periodic), reorders grains into cell order, rebuilds the list and
+  // carries the contact history over by grain id.
+  void rebuild(GrainState& g, ThreadTeam& team);
 
   std::int64_t pairs() const { return static_cast<std::int64_t>(neighbor_.size()); }
   std::int64_t builds() const { return builds_; }
@@ -37,25 +43,39 @@ class NeighborList {
     std::uint64_t key;  // (lower id << 32) | higher id
     double history;
   };
+  struct Stencil {  // a forward neighbour cell of some cell, with the image of its grains
+    std::int64_t cell;
+    std::uint8_t image;
+  };
+  struct Part {  // what one thread found for its range of owners
+    std::vector<std::uint32_t> neighbor;
+    std::vector<std::uint8_t> image;
+    std::vector<double> history;
+    std::vector<std::int64_t> count;  // pairs per owner
+  };
+
   void wrap(GrainState& g) const;
-  void bin(const GrainState& g);
+  void sort_into_cells(GrainState& g);
   void collect_touching();
-  double carried_history(const GrainState& g, std::int64_t i, std::int64_t j) const;
-  void add_pairs_of(const GrainState& g, std::int64_t i);
+  int stencil(std::int64_t cell, std::array<Stencil, 13>& out) const;
+  double carried_history(std::uint32_t id_a, std::uint32_t id_b) const;
+  // The pairs owned by slots [begin, end).
+  void find_pairs(const GrainState& g, std::int64_t begin, std::int64_t end, Part& part) const;
+  void gather(const std::vector<Part>& parts, std::int64_t active);
 
   double lx_, ly_;
   bool periodic_;
   double skin_, cutoff_;
   std::int64_t builds_ = 0;
-  // cell grid of the last build
   int ncx_ = 1, ncy_ = 1, ncz_ = 1;
   double wx_ = 1, wy_ = 1, wz_ = 1, z0_ = 0;
-  std::vector<std::int64_t> cell_start_;
-  std::vector<std::uint32_t> cell_items_;
-  std::vector<std::int32_t> cell_of_;
+  std::vector<std::int64_t> cell_start_;  // slots of cell c: [cell_start_[c], cell_start_[c+1])
+  std::vector<std::uint32_t> order_;
+  std::vector<std::int64_t> cell_of_;  // after sorting: the cell of each slot
   std::vector<double> x0_, y0_, z0s_;  // positions at the last build
   std::vector<std::uint32_t> id0_;     // grain ids by slot at the last build
   std::vector<Touching> touching_;
+  std::vector<Part> parts_;
 };
 
 }  // namespace grainstorm

@@ -10,6 +10,60 @@ namespace grainstorm {
 
 namespace {
 
+// Where the pair loop puts its results. One thread: straight into the grains. Several: each
+// thread into its own buffers, reduced afterwards in thread order (deterministic for a fixed
+// count); collisions are replayed in thread order, which is the serial order, so the charges are
+// the same bits whatever the thread count.
+struct DirectSink {
+  World& w;
+  double max_overlap;
+  std::int64_t collisions = 0;
+
+  void add(std::int64_t i, double fx, double fy, double fz) {
+    w.grains.fx[i] += fx;
+    w.grains.fy[i] += fy;
+    w.grains.fz[i] += fz;
+  }
+  template <class Charge>
+  void collide(std::int64_t upper, std::int64_t lower) {
+    Charge::collide(w.grains, upper, lower);
+  }
+  void touch(std::int64_t i, std::int64_t j) {
+    ++w.contacts[i];
+    ++w.contacts[j];
+  }
+};
+
+struct ThreadBuffers {
+  std::vector<double> fx, fy, fz;
+  std::vector<std::int32_t> contacts;
+  std::vector<std::pair<std::int64_t, std::int64_t>> collided;  // (upper, lower) in loop order
+  double max_overlap = 0.0;
+  std::int64_t collisions = 0;
+
+  void reset(std::size_t n, bool count_contacts) {
+    fx.assign(n, 0.0);
+    fy.assign(n, 0.0);
+    fz.assign(n, 0.0);
+    if (count_contacts) contacts.assign(n, 0);
+    collided.clear();
+    collisions = 0;
+  }
+  void add(std::int64_t i, double x, double y, double z) {
+    fx[i] += x;
+    fy[i] += y;
+    fz[i] += z;
+  }
+  template <class Charge>
+  void collide(std::int64_t upper, std::int64_t lower) {
+    collided.emplace_back(upper, lower);
+  }
+  void touch(std::int64_t i, std::int64_t j) {
+    ++contacts[i];
+    ++contacts[j];
+  }
+};
+
 template <class Law, class Charge, bool kCountContacts>
 class PairKernel final : public PairForces {
  public:
@@ -17,63 +71,22 @@ class PairKernel final : public PairForces {
 
   void compute(World& w) const override {
     GrainState& g = w.grains;
-    NeighborList& nl = w.neighbors;
     if constexpr (kCountContacts) w.contacts.assign(static_cast<std::size_t>(g.size()), 0);
-    const double* x = g.x.data();
-    const double* y = g.y.data();
-    const double* z = g.z.data();
-    const double* r = g.radius.data();
-    double max_overlap = w.max_overlap;
-    std::int64_t collisions = 0;
-    for (std::int64_t i = 0; i < g.active; ++i) {
-      double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-      for (std::int64_t k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
-        const std::int64_t j = nl.neighbor_[k];
-        const double dx = x[j] + nl.image_dx_[nl.image_[k]] - x[i];
-        const double dy = y[j] + nl.image_dy_[nl.image_[k]] - y[i];
-        const double dz = z[j] - z[i];
-        const double reach = r[i] + r[j];
-        const double dist2 = dx * dx + dy * dy + dz * dz;
-        double& history = nl.history_[k];
-        if (dist2 >= reach * reach) {
-          history = 0.0;
-          continue;
-        }
-        const double dist = std::sqrt(dist2);
-        // Coincident centres have no direction: push along z rather than divide by zero.
-        const double inv = dist > 0.0 ? 1.0 / dist : 0.0;
-        const double nx = dx * inv, ny = dy * inv, nz = dist > 0.0 ? dz * inv : 1.0;
-        const double delta = reach - dist;
-        const double approach =
-            (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny + (g.vz[i] - g.vz[j]) * nz;
-        const double m_red = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
-        const bool onset = history <= 0.0;
-        const double f = law_.force(delta, approach, m_red, history);
-        max_overlap = std::max(max_overlap, delta);
-        fxi -= f * nx;
-        fyi -= f * ny;
-        fzi -= f * nz;
-        g.fx[j] += f * nx;
-        g.fy[j] += f * ny;
-        g.fz[j] += f * nz;
-        if (onset) {
-          ++collisions;
-          if constexpr (Charge::kEnabled) {
-            const bool j_above = z[j] > z[i];
-            Charge::collide(g, j_above ? j : i, j_above ? i : j);
-          }
-        }
-        if constexpr (kCountContacts) {
-          ++w.contacts[i];
-          ++w.contacts[j];
-        }
-      }
-      g.fx[i] += fxi;
-      g.fy[i] += fyi;
-      g.fz[i] += fzi;
+    if (w.team.size() == 1) {
+      DirectSink sink{w, w.max_overlap};
+      loop(w, 0, g.active, sink);
+      w.max_overlap = sink.max_overlap;
+      w.counters.collisions += sink.collisions;
+      return;
     }
-    w.max_overlap = max_overlap;
-    w.counters.collisions += collisions;
+    buffers_.resize(static_cast<std::size_t>(w.team.size()));
+    w.team.parallel_for(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
+      ThreadBuffers& b = buffers_[part];
+      b.reset(static_cast<std::size_t>(g.size()), kCountContacts);
+      b.max_overlap = w.max_overlap;
+      loop(w, begin, end, b);
+    });
+    reduce(w);
   }
 
   double elastic_energy(const World& w) const override {
@@ -94,7 +107,82 @@ class PairKernel final : public PairForces {
   }
 
  private:
+  // The pairs owned by slots [begin, end).
+  template <class Sink>
+  void loop(World& w, std::int64_t begin, std::int64_t end, Sink& sink) const {
+    GrainState& g = w.grains;
+    NeighborList& nl = w.neighbors;
+    const double* x = g.x.data();
+    const double* y = g.y.data();
+    const double* z = g.z.data();
+    const double* r = g.radius.data();
+    double max_overlap = sink.max_overlap;
+    std::int64_t collisions = 0;
+    for (std::int64_t i = begin; i < end; ++i) {
+      double fxi = 0.0, fyi = 0.0, fzi = 0.0;
+      for (std::int64_t k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
+        const std::int64_t j = nl.neighbor_[k];
+        const double dx = x[j] + nl.image_dx_[nl.image_[k]] - x[i];
+        const double dy = y[j] + nl.image_dy_[nl.image_[k]] - y[i];
+        const double dz = z[j] - z[i];
+        const double reach = r[i] + r[j];
+        const double dist2 = dx * dx + dy * dy + dz * dz;
+        double& history = nl.history_[k];
+        if (dist2 >= reach * reach) {
+          history = 0.0;
+          continue;
+        }
+        const double dist = std::sqrt(dist2);
+        // Coincident centres have no direction: push along z rather than divide by zero.
+        const double inv = dist > 0.0 ? 1.0 / dist : 0.0;
+        const double nx = dx * inv, ny = dy * inv, nz = dist > 0.0 ? dz * inv : 1.0;
+        const double delta = reach - dist;
+        const double approach = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny +
+                                (g.vz[i] - g.vz[j]) * nz;
+        const double m_red = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
+        const bool onset = history <= 0.0;
+        const double f = law_.force(delta, approach, m_red, history);
+        max_overlap = std::max(max_overlap, delta);
+        fxi -= f * nx;
+        fyi -= f * ny;
+        fzi -= f * nz;
+        sink.add(j, f * nx, f * ny, f * nz);
+        if (onset) {
+          ++collisions;
+          if constexpr (Charge::kEnabled) {
+            const bool j_above = z[j] > z[i];
+            sink.template collide<Charge>(j_above ? j : i, j_above ? i : j);
+          }
+        }
+        if constexpr (kCountContacts) sink.touch(i, j);
+      }
+      sink.add(i, fxi, fyi, fzi);
+    }
+    sink.max_overlap = max_overlap;
+    sink.collisions += collisions;
+  }
+
+  void reduce(World& w) const {
+    GrainState& g = w.grains;
+    w.team.parallel_for(g.size(), [&](int, std::int64_t begin, std::int64_t end) {
+      for (const ThreadBuffers& b : buffers_) {
+        for (std::int64_t i = begin; i < end; ++i) {
+          g.fx[i] += b.fx[i];
+          g.fy[i] += b.fy[i];
+          g.fz[i] += b.fz[i];
+          if constexpr (kCountContacts) w.contacts[i] += b.contacts[i];
+        }
+      }
+    });
+    for (const ThreadBuffers& b : buffers_) {
+      w.max_overlap = std::max(w.max_overlap, b.max_overlap);
+      w.counters.collisions += b.collisions;
+      for (const auto& [upper, lower] : b.collided) Charge::collide(g, upper, lower);
+    }
+  }
+
   Law law_;
+  mutable std::vector<ThreadBuffers> buffers_;
 };
 
 template <class Law, class Charge>

@@ -5,6 +5,7 @@
 
 #include "contact_law.hpp"
 #include "grainstorm/scene.hpp"
+#include "timestep_limit.hpp"
 
 namespace grainstorm {
 
@@ -65,6 +66,9 @@ void check_run(const Scene& s, std::vector<SceneProblem>& out) {
   if (s.run.warmup_steps > s.run.steps) {
     out.push_back({"/run/warmup_steps", "must not exceed run.steps"});
   }
+  if (s.run.threads < 1 || s.run.threads > 256) {
+    out.push_back({"/run/threads", "must be in [1, 256]"});
+  }
   if (s.grains.initial.empty() && s.grains.count < 1) {
     out.push_back({"/grains/count", "must be at least 1"});
   }
@@ -90,6 +94,7 @@ std::vector<SceneProblem> check(const Scene& s) {
   check_prerequisites(s, problems);
   check_box(s, derive(s), problems);
   check_run(s, problems);
+  check_timestep(s, derive(s), problems);
   return problems;
 }
 

@@ -1,6 +1,7 @@
 #include "grainstorm/simulation.hpp"
 
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 
 #include "effect.hpp"
@@ -8,6 +9,7 @@
 #include "initial_state.hpp"
 #include "pair_forces.hpp"
 #include "run_averages.hpp"
+#include "stability_guard.hpp"
 
 namespace grainstorm {
 
@@ -33,12 +35,13 @@ struct Simulation::Impl {
     place_initial_grains(world);
     effects = compose_effects(scene, world);
     compute_forces();
+    guard.emplace(world).check(world);
   }
 
   void compute_forces() {
     GrainState& g = world.grains;
     if (world.rebuild_needed || world.neighbors.stale(g)) {
-      world.neighbors.rebuild(g);
+      world.neighbors.rebuild(g, world.team);
       world.rebuild_needed = false;
     }
     std::fill(g.fx.begin(), g.fx.end(), 0.0);
@@ -78,6 +81,7 @@ struct Simulation::Impl {
     compute_forces();
     kick(0.5 * dt);
     for (auto& e : effects) e.effect->end_step(world);
+    guard->after_step(world);
   }
 
   Scene scene;
@@ -85,6 +89,7 @@ struct Simulation::Impl {
   std::unique_ptr<PairForces> pairs;
   std::vector<ComposedEffect> effects;
   std::int64_t next_seq = 0;
+  std::optional<StabilityGuard> guard;  // needs the placed grains
 };
 
 Simulation::Simulation(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
@@ -95,6 +100,7 @@ void Simulation::advance(std::int64_t steps) {
 }
 
 Frame Simulation::frame() {
+  impl_->guard->check(impl_->world);  // before measuring resets the overlap window
   return measure_frame(impl_->world, impl_->next_seq++);
 }
 

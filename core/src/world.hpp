@@ -8,6 +8,7 @@
 #include "grainstorm/simulation.hpp"
 #include "neighbor_list.hpp"
 #include "rng.hpp"
+#include "thread_team.hpp"
 
 namespace grainstorm {
 
@@ -23,6 +24,7 @@ struct World {
         derived(d),
         neighbors(s.box.x, s.box.y, s.box.sides == Sides::periodic, s.run.skin, d.max_diameter),
         rng(s.seed),
+        team(s.run.threads),
         dt(d.dt) {}
 
   const Scene& scene;
@@ -30,6 +32,7 @@ struct World {
   GrainState grains;
   NeighborList neighbors;
   Rng rng;
+  ThreadTeam team;
   double dt;
   double time = 0.0;
   std::int64_t step = 0;

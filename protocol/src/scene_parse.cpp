@@ -168,7 +168,7 @@ struct RunRead {
 
 RunRead parse_run(const Value& v) {
   const ObjectReader o =
-      v.object({"steps", "time", "dt", "steps_per_contact", "warmup_steps", "skin"});
+      v.object({"steps", "time", "dt", "steps_per_contact", "warmup_steps", "skin", "threads"});
   exclusive(o, "steps", "time");
   RunRead r;
   read(o, "steps", [&](const Value& x) { r.run.steps = at_least(x, 1); });
@@ -180,6 +180,7 @@ RunRead parse_run(const Value& v) {
   read(o, "steps_per_contact", [&](const Value& x) { r.run.steps_per_contact = positive(x); });
   read(o, "warmup_steps", [&](const Value& x) { r.run.warmup_steps = at_least(x, 0); });
   read(o, "skin", [&](const Value& x) { r.run.skin = non_negative(x); });
+  read(o, "threads", [&](const Value& x) { r.run.threads = static_cast<int>(at_least(x, 1)); });
   return r;
 }
 

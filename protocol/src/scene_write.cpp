@@ -65,7 +65,8 @@ json run_json(const Run& run) {
   json j{{"steps", run.steps},
          {"steps_per_contact", run.steps_per_contact},
          {"warmup_steps", run.warmup_steps},
-         {"skin", run.skin}};
+         {"skin", run.skin},
+         {"threads", run.threads}};
   if (run.dt) j["dt"] = *run.dt;
   return j;
 }

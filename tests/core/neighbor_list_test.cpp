@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <set>
 
 #include "rng.hpp"
@@ -42,15 +43,17 @@ std::set<std::pair<int, int>> brute_force(const GrainState& g, double lx, double
   return pairs;
 }
 
-void expect_complete(bool periodic, double lx, double ly) {
+void expect_complete(bool periodic, double lx, double ly, int threads = 1) {
   const double skin = 0.3;
   GrainState g = random_grains(600, lx, ly, 12.0, 5);
   NeighborList nl(lx, ly, periodic, skin, 1.2);
-  nl.rebuild(g);
+  ThreadTeam team(threads);
+  nl.rebuild(g, team);
   std::multiset<std::pair<int, int>> listed;
   for (int i = 0; i < g.active; ++i) {
     for (auto k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
-      listed.insert({i, static_cast<int>(nl.neighbor_[k])});
+      const int j = static_cast<int>(nl.neighbor_[k]);  // across a seam j may precede i
+      listed.insert({std::min(i, j), std::max(i, j)});
     }
   }
   const auto expected = brute_force(g, lx, ly, periodic, skin);
@@ -69,14 +72,36 @@ TEST(NeighborList, CompleteAndUniqueWalls) {
   expect_complete(false, 8.0, 8.0);
 }
 
-TEST(NeighborList, StaleOnlyAfterHalfSkin) {
+TEST(NeighborList, CompleteAndUniqueWithThreeThreads) { expect_complete(true, 8.0, 8.0, 3); }
+
+TEST(NeighborList, SortsGrainsIntoCellOrder) {
+  GrainState g = random_grains(300, 8.0, 8.0, 12.0, 4);
+  NeighborList nl(8.0, 8.0, true, 0.3, 1.2);
+  ThreadTeam team(1);
+  nl.rebuild(g, team);
+  // Slots follow z-major cell order, cells 1.5 to 3 d tall here: no grain comes more than a cell
+  // height below any grain before it (random slots would, by up to 12 d).
+  double highest = g.z[0];
+  for (int i = 1; i < g.active; ++i) {
+    EXPECT_GT(g.z[i], highest - 3.0) << "slot " << i;
+    highest = std::max(highest, g.z[i]);
+  }
+  const std::set<std::uint32_t> ids(g.id.begin(), g.id.end());
+  EXPECT_EQ(ids.size(), 300u) << "a permutation: every grain once";
+}
+
+TEST(NeighborList, StaleOnlyWhenTwoDisplacementsExceedTheSkin) {
   GrainState g = random_grains(50, 8.0, 8.0, 5.0, 9);
   NeighborList nl(8.0, 8.0, true, 0.3, 1.2);
-  nl.rebuild(g);
+  ThreadTeam team(1);
+  nl.rebuild(g, team);
   EXPECT_FALSE(nl.stale(g));
-  g.x[7] += 0.149;
+  // No pair can close by more than the sum of the two largest displacements.
+  g.x[7] += 0.29;
   EXPECT_FALSE(nl.stale(g));
-  g.x[7] += 0.002;
+  g.y[8] += 0.009;
+  EXPECT_FALSE(nl.stale(g));
+  g.y[8] += 0.002;
   EXPECT_TRUE(nl.stale(g));
 }
 
@@ -85,9 +110,13 @@ TEST(NeighborList, WrapsPositionsIntoTheBox) {
   g.x[0] = -0.5;
   g.y[1] = 8.25;
   NeighborList nl(8.0, 8.0, true, 0.3, 1.2);
-  nl.rebuild(g);
-  EXPECT_DOUBLE_EQ(g.x[0], 7.5);
-  EXPECT_DOUBLE_EQ(g.y[1], 0.25);
+  ThreadTeam team(1);
+  nl.rebuild(g, team);
+  const auto slot = [&](std::uint32_t id) {
+    return std::find(g.id.begin(), g.id.end(), id) - g.id.begin();
+  };
+  EXPECT_DOUBLE_EQ(g.x[slot(0)], 7.5);
+  EXPECT_DOUBLE_EQ(g.y[slot(1)], 0.25);
 }
 
 }  // namespace

@@ -76,6 +76,9 @@ struct Run {
   std::optional<double> dt;  // overrides steps_per_contact
   std::int64_t warmup_steps = 0;
   double skin = 0.3;  // Verlet skin, in d
+  // Threads for the force loop and neighbour build. Results are deterministic for a fixed count;
+  // different counts sum forces in a different order (last-bit differences).
+  int threads = 1;
 };
 
 struct Output {

@@ -9,6 +9,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "grainstorm/frame.hpp"
@@ -50,9 +52,32 @@ struct Energy {
   double total() const { return kinetic + gravitational + elastic; }
 };
 
+// A run that went numerically wrong: a non-finite position or velocity, an overlap no contact law
+// can mean (beyond half the smallest diameter), or a grain that left the domain. Thrown by
+// Simulation (construction, advance, run, frame) instead of carrying on silently; the state is
+// then unusable. `grain` is the grain's stable id (its index in grains.initial or lattice order),
+// -1 when no single grain is to blame. The state is checked every kGuardInterval steps and at
+// every frame, so `step` is at most that many steps after the fault.
+class SimulationFailure : public std::runtime_error {
+ public:
+  enum class Kind { non_finite, overlap, escaped };
+  SimulationFailure(Kind kind, std::int64_t step, std::int64_t grain, const std::string& detail);
+  Kind kind() const { return kind_; }
+  std::int64_t step() const { return step_; }
+  std::int64_t grain() const { return grain_; }
+
+ private:
+  Kind kind_;
+  std::int64_t step_;
+  std::int64_t grain_;
+};
+inline constexpr std::int64_t kGuardInterval = 100;
+const char* to_string(SimulationFailure::Kind kind);
+
 class Simulation {
  public:
-  // Throws std::invalid_argument if check(scene) finds problems.
+  // Throws std::invalid_argument if check(scene) finds problems, SimulationFailure if the initial
+  // state is already broken (e.g. coincident grains).
   explicit Simulation(const Scene& scene);
   ~Simulation();
   Simulation(const Simulation&) = delete;

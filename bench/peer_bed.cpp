@@ -1,0 +1,96 @@
+// grainstorm on the peers' vibrated bed (../shared/peers): the same initial state (their LAMMPS
+// data file), contact law (spring-dashpot, k = 2000 m g/d, e = 0.94), dt = t_c/20 with their
+// t_c = pi sqrt(m/2 / k), skin, vibrating floor (A = 0.5 d, peak speed 2.7 sqrt(g d)) and lid at
+// 60 d. Like their decks: untimed settling, then two timed runs.
+// Usage: peer_bed DATAFILE [NSETTLE] [NRUN] [THREADS] [SKIN]
+// Prints: grainstorm N particle_steps_per_s   (and each run, with mean height and KE, on stderr)
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "grainstorm/simulation.hpp"
+
+namespace {
+
+using grainstorm::Scene;
+
+// LAMMPS data file (SI, d = 1 mm): box edge from "xlo xhi", grains from "Atoms" and "Velocities".
+void read_data(const std::string& path, Scene& s) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  const double d = 1e-3, v = std::sqrt(9.81 * d);
+  std::string line, section;
+  std::size_t vel_index = 0;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    double a = 0, b = 0;
+    if (line.find("xlo xhi") != std::string::npos && (ls >> a >> b)) s.box.x = s.box.y = b / d;
+    if (line == "Atoms" || line == "Velocities") {
+      section = line;
+      continue;
+    }
+    long id = 0;
+    int type = 0;
+    double dia = 0, rho = 0, x = 0, y = 0, z = 0;
+    if (section == "Atoms" && (ls >> id >> type >> dia >> rho >> x >> y >> z)) {
+      grainstorm::InitialGrain g;
+      g.pos = {x / d, y / d, z / d};
+      g.diameter = dia / d;
+      s.grains.initial.push_back(g);
+    } else if (section == "Velocities" && (ls >> id >> x >> y >> z)) {
+      s.grains.initial.at(vel_index++).vel = {x / v, y / v, z / v};
+    }
+  }
+}
+
+Scene peer_scene(const std::string& data, int threads, double skin) {
+  Scene s;
+  s.name = "peer-bed";
+  s.box.lid = 60.0;
+  s.grains.polydispersity = 0.1;
+  read_data(data, s);
+  s.contact = {grainstorm::ContactModel::spring_dashpot, 0.94, 2000.0};
+  s.effects.gravity = grainstorm::Gravity{};
+  s.effects.vibrating_floor = grainstorm::VibratingFloor{0.5, 2.7 / (2.0 * std::numbers::pi * 0.5)};
+  s.run.dt = std::numbers::pi * std::sqrt(0.5 / 2000.0) / 20.0;
+  s.run.skin = skin;
+  s.run.threads = threads;
+  s.run.warmup_steps = 0;
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: peer_bed DATAFILE [NSETTLE] [NRUN] [THREADS] [SKIN]\n");
+    return 2;
+  }
+  const long settle = argc > 2 ? std::stol(argv[2]) : 20000;
+  const long steps = argc > 3 ? std::stol(argv[3]) : 40000;
+  const int threads = argc > 4 ? std::stoi(argv[4]) : 1;
+  const double skin = argc > 5 ? std::stod(argv[5]) : 0.2;
+  grainstorm::Simulation sim(peer_scene(argv[1], threads, skin));
+  sim.advance(settle);
+  const auto n = static_cast<double>(sim.scene().grains.initial.size());
+  double sum = 0.0;
+  for (int run = 1; run <= 2; ++run) {
+    const auto start = std::chrono::steady_clock::now();
+    sim.advance(steps);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const grainstorm::Frame f = sim.frame();
+    const double rate = n * static_cast<double>(steps) / wall;
+    sum += rate;
+    std::fprintf(stderr,
+                 "  grainstorm run%d: %.0f grains x %ld steps in %.2f s -> %.4g particle-steps/s"
+                 "  (mean height %.2f d, KE %.3f m g d per grain)\n",
+                 run, n, steps, wall, rate, f.bed_height, f.kinetic_energy);
+  }
+  std::printf("grainstorm %.0f %.4g\n", n, sum / 2.0);
+}

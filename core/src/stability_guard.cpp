@@ -1,0 +1,146 @@
+#include "stability_guard.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace grainstorm {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+double smallest_diameter(const World& w) {
+  const GrainState& g = w.grains;
+  double d = HUGE_VAL;
+  for (std::int64_t i = 0; i < g.size(); ++i) d = std::min(d, 2.0 * g.radius[i]);
+  // re-entering grains draw a fresh diameter
+  if (w.scene.effects.levitation_removal) d = std::min(d, 1.0 - w.scene.grains.polydispersity);
+  return d;
+}
+
+double highest_centre(const GrainState& g) {
+  double z = 0.0;
+  for (std::int64_t i = 0; i < g.active; ++i) z = std::max(z, g.z[i]);
+  return z;
+}
+
+struct WorstOverlap {
+  double overlap = 0.0;
+  std::int64_t a = -1, b = -1;  // slots; b < 0: a wall
+};
+
+// Grain pairs, over the current neighbour list (only on the failure path).
+WorstOverlap worst_pair(const World& w) {
+  const GrainState& g = w.grains;
+  const NeighborList& nl = w.neighbors;
+  WorstOverlap worst;
+  for (std::int64_t i = 0; i < g.active && i + 1 < static_cast<std::int64_t>(nl.start_.size());
+       ++i) {
+    for (std::int64_t k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
+      const std::int64_t j = nl.neighbor_[k];
+      const double dx = g.x[j] + nl.image_dx_[nl.image_[k]] - g.x[i];
+      const double dy = g.y[j] + nl.image_dy_[nl.image_[k]] - g.y[i];
+      const double dz = g.z[j] - g.z[i];
+      const double delta = g.radius[i] + g.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (delta > worst.overlap) worst = {delta, i, j};
+    }
+  }
+  return worst;
+}
+
+// The floor and lid planes (side walls are caught as escapes).
+WorstOverlap worst_wall(const World& w) {
+  const GrainState& g = w.grains;
+  const Scene& s = w.scene;
+  double floor = 0.0;
+  if (s.effects.vibrating_floor) {
+    const VibratingFloor& v = *s.effects.vibrating_floor;
+    floor = v.amplitude * std::sin(2.0 * std::numbers::pi * v.frequency * w.time);
+  }
+  WorstOverlap worst;
+  for (std::int64_t i = 0; i < g.active; ++i) {
+    double delta = g.radius[i] - (g.z[i] - floor);
+    if (s.box.lid) delta = std::max(delta, g.radius[i] - (*s.box.lid - g.z[i]));
+    if (delta > worst.overlap) worst = {delta, i, -1};
+  }
+  return worst;
+}
+
+}  // namespace
+
+StabilityGuard::StabilityGuard(const World& w) : overlap_bound_(0.5 * smallest_diameter(w)) {
+  const Scene& s = w.scene;
+  const double d = w.derived.max_diameter;
+  const double floor = s.effects.vibrating_floor ? s.effects.vibrating_floor->amplitude : 0.0;
+  z_low_ = -floor - d;
+  // With an open top, 10^4 d above the highest start: paper beds reach 14 d and a splash 3.6 d,
+  // so only a grain escaping from a field stronger than gravity gets there.
+  z_high_ = s.box.lid ? *s.box.lid + d : highest_centre(w.grains) + kOpenCeiling;
+  // Periodic positions are wrapped at each rebuild and drift by at most skin/2 in between.
+  const double mx = s.box.sides == Sides::periodic ? s.box.x + s.run.skin : d;
+  const double my = s.box.sides == Sides::periodic ? s.box.y + s.run.skin : d;
+  x_low_ = -mx, x_high_ = s.box.x + mx;
+  y_low_ = -my, y_high_ = s.box.y + my;
+}
+
+void StabilityGuard::check(const World& w) const {
+  for (std::int64_t i = 0; i < w.grains.active; ++i) check_grain(w, i);
+  if (w.max_overlap > overlap_bound_) fail_overlap(w);
+}
+
+void StabilityGuard::check_grain(const World& w, std::int64_t i) const {
+  const GrainState& g = w.grains;
+  const double x = g.x[i], y = g.y[i], z = g.z[i];
+  const std::int64_t id = g.id[i];
+  const auto fail = [&](SimulationFailure::Kind kind, const std::string& what) {
+    throw SimulationFailure(kind, w.step, id, what);
+  };
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) {
+    fail(SimulationFailure::Kind::non_finite,
+         "non-finite position (" + fmt(x) + ", " + fmt(y) + ", " + fmt(z) + ")");
+  }
+  if (!std::isfinite(g.vx[i]) || !std::isfinite(g.vy[i]) || !std::isfinite(g.vz[i])) {
+    fail(SimulationFailure::Kind::non_finite,
+         "non-finite velocity (" + fmt(g.vx[i]) + ", " + fmt(g.vy[i]) + ", " + fmt(g.vz[i]) + ")");
+  }
+  if (z < z_low_) {
+    fail(SimulationFailure::Kind::escaped,
+         "centre at z = " + fmt(z) + " is more than a diameter below the floor");
+  }
+  if (z > z_high_) {
+    fail(SimulationFailure::Kind::escaped,
+         "centre at z = " + fmt(z) + " is above the ceiling z = " + fmt(z_high_));
+  }
+  if (x < x_low_ || x > x_high_ || y < y_low_ || y > y_high_) {
+    fail(SimulationFailure::Kind::escaped,
+         "centre at (x, y) = (" + fmt(x) + ", " + fmt(y) + ") is outside the box");
+  }
+}
+
+void StabilityGuard::fail_overlap(const World& w) const {
+  const GrainState& g = w.grains;
+  const WorstOverlap pair = worst_pair(w);
+  const WorstOverlap wall = worst_wall(w);
+  const WorstOverlap& worst = pair.overlap >= wall.overlap ? pair : wall;
+  const std::string bound = " exceeds the bound " + fmt(overlap_bound_) +
+                            " d (half the smallest diameter): contact stiffness too low for "
+                            "the impact speeds, or grains placed inside each other";
+  if (worst.overlap <= overlap_bound_) {
+    throw SimulationFailure(SimulationFailure::Kind::overlap, w.step, -1,
+                            "an overlap of " + fmt(w.max_overlap) + " d since the last frame" +
+                                bound);
+  }
+  const std::string with =
+      worst.b >= 0 ? "grain " + std::to_string(g.id[worst.b]) : std::string("the floor or lid");
+  throw SimulationFailure(SimulationFailure::Kind::overlap, w.step, g.id[worst.a],
+                          "overlap " + fmt(worst.overlap) + " d with " + with + bound);
+}
+
+}  // namespace grainstorm
