@@ -1,5 +1,7 @@
 # The `grainstorm` CLI: one file per subcommand, registered in main.cpp.
+find_package(Boost 1.74 REQUIRED)
 add_executable(grainstorm
+  remote_commands.cpp job_stream.cpp rpc_client.cpp
   main.cpp
   run_command.cpp
   validate_command.cpp
@@ -8,4 +10,4 @@ add_executable(grainstorm
   progress_bar.cpp
   interrupt.cpp
   run_files.cpp)
-target_link_libraries(grainstorm PRIVATE grainstorm_protocol CLI11::CLI11 grainstorm_warnings)
+target_link_libraries(grainstorm PRIVATE Boost::headers grainstorm_protocol CLI11::CLI11 grainstorm_warnings)

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "remote_commands.hpp"
 
 int main(int argc, char** argv) {
   namespace client = grainstorm::client;
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   client::add_run_command(app);
   client::add_validate_command(app);
+  client::add_remote_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

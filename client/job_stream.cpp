@@ -1,0 +1,85 @@
+#include "job_stream.hpp"
+
+#include <iostream>
+#include <map>
+
+#include "grainstorm/protocol/frame_read.hpp"
+#include "human_output.hpp"
+#include "progress_bar.hpp"
+
+namespace grainstorm::client {
+
+namespace {
+
+using nlohmann::json;
+
+bool terminal(const std::string& state) {
+  return state != "queued" && state != "running";
+}
+
+class FramePrinter {
+ public:
+  FramePrinter(bool as_json, std::int64_t steps) : json_(as_json), bar_(steps) {}
+
+  void frame(const json& f) {
+    bar_.clear();
+    std::cout << (json_ ? f.dump() : frame_line(protocol::frame_from_json(f))) << '\n'
+              << std::flush;
+    bar_.draw(f.at("step").get<std::int64_t>());
+  }
+
+  void end(const json& result) {
+    bar_.clear();
+    if (json_) {
+      std::cout << result.dump() << '\n';
+    } else if (result.contains("summary")) {
+      print_summary(std::cout, protocol::summary_from_json(result.at("summary")));
+    }
+    if (result.contains("error"))
+      std::cerr << "job failed: " << result.at("error").get<std::string>() << '\n';
+    std::cout << std::flush;
+  }
+
+ private:
+  bool json_;
+  ProgressBar bar_;
+};
+
+}  // namespace
+
+std::string follow_job(RpcClient& client, const std::string& id, std::int64_t from_seq,
+                       bool as_json) {
+  const json status = client.call("job.status", {{"id", id}});
+  FramePrinter printer(as_json, status.at("progress").at("steps").get<std::int64_t>());
+  std::int64_t next = from_seq;        // the next frame to print
+  std::map<std::int64_t, json> ahead;  // frames that came before a missing one
+  client.call("job.watch", {{"id", id}, {"from_seq", next}});
+  for (;;) {
+    const json message = client.next_notification();
+    const json& params = message.at("params");
+    if (params.value("id", "") != id) continue;
+    const std::string method = message.at("method");
+    if (method == "job.frame") {
+      const json& f = params.at("frame");
+      const std::int64_t seq = f.at("seq");
+      if (seq >= next) ahead.emplace(seq, f);
+      for (auto it = ahead.begin(); it != ahead.end() && it->first == next; it = ahead.erase(it)) {
+        printer.frame(it->second);
+        ++next;
+      }
+    } else if (method == "job.gap") {
+      client.call("job.watch", {{"id", id}, {"from_seq", next}});
+    } else if (method == "job.state" && terminal(params.at("state"))) {
+      // An end state may overtake frames still to be replayed after a gap: compare with the store.
+      const auto stored = client.call("job.status", {{"id", id}}).at("progress").at("frames");
+      if (next < stored.get<std::int64_t>()) {
+        client.call("job.watch", {{"id", id}, {"from_seq", next}});
+        continue;
+      }
+      printer.end(client.call("job.result", {{"id", id}}));
+      return params.at("state");
+    }
+  }
+}
+
+}  // namespace grainstorm::client

@@ -1,0 +1,16 @@
+// Follows one job on grainstormd to its end, printing its frames and summary like `run` does.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "rpc_client.hpp"
+
+namespace grainstorm::client {
+
+// Prints every frame from `from_seq` on, in order and once (a job.gap is filled by watching
+// again from the first missing frame), then the summary. Returns the job's terminal state.
+std::string follow_job(RpcClient& client, const std::string& id, std::int64_t from_seq,
+                       bool as_json);
+
+}  // namespace grainstorm::client

@@ -1,0 +1,210 @@
+// grainstorm submit | watch | info | status | list | cancel | result, against --server HOST:PORT
+// (or $GRAINSTORM_SERVER). Exit status: 0 ok (for submit --watch and watch: the job succeeded), 2
+// usage or invalid scene, 1 anything else.
+#include "remote_commands.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "commands.hpp"
+#include "grainstorm/protocol/rpc.hpp"
+#include "job_stream.hpp"
+#include "rpc_client.hpp"
+
+namespace grainstorm::client {
+
+namespace {
+
+using nlohmann::json;
+namespace rpc = protocol::rpc;
+
+struct RemoteOptions {
+  std::string server;
+  std::string token_file;
+  bool json = false;
+  std::string id;
+  std::string scene_file;
+  bool watch = false;
+  int priority = 0;
+  std::string job_id;  // submit --id
+  std::int64_t from_seq = 0;
+  std::string state;
+};
+
+std::string read_file(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// --token-file, else $GRAINSTORM_TOKEN; empty when neither is set.
+std::string token(const RemoteOptions& o) {
+  std::string t = o.token_file.empty() ? "" : read_file(o.token_file);
+  if (t.empty()) {
+    if (const char* env = std::getenv("GRAINSTORM_TOKEN")) t = env;
+  }
+  while (!t.empty() && (t.back() == '\n' || t.back() == '\r' || t.back() == ' ')) t.pop_back();
+  return t;
+}
+
+json with_token(json params, const RemoteOptions& o) {
+  if (auto t = token(o); !t.empty()) params["token"] = std::move(t);
+  return params;
+}
+
+// Server errors on stderr as "error: <message>: <path>: <reason>"; an invalid scene or params
+// exits with the usage status, like a local invalid scene.
+[[noreturn]] void report(const rpc::Error& e) {
+  std::cerr << "error: " << e.what();
+  if (e.data().is_object()) {
+    if (e.data().contains("path")) std::cerr << ": " << e.data().at("path").get<std::string>();
+    if (e.data().contains("reason")) std::cerr << ": " << e.data().at("reason").get<std::string>();
+  }
+  std::cerr << '\n';
+  exit_with(e.code() == rpc::code::invalid_params ? kExitUsage : kExitFailure);
+}
+
+void print_job(const json& job) {
+  const json& p = job.at("progress");
+  std::printf("%-20s %-10s %5.1f%%  step %lld/%lld  attempts %d  %s\n",
+              job.at("id").get<std::string>().c_str(), job.at("state").get<std::string>().c_str(),
+              100.0 * p.at("fraction").get<double>(), p.at("step").get<long long>(),
+              p.at("steps").get<long long>(), job.at("attempts").get<int>(),
+              job.at("name").get<std::string>().c_str());
+}
+
+void print(const RemoteOptions& o, const json& job) {
+  if (o.json) {
+    std::cout << job.dump() << '\n';
+  } else {
+    print_job(job);
+  }
+}
+
+int outcome(const std::string& state) {
+  return state == "succeeded" ? 0 : kExitFailure;
+}
+
+void submit(const RemoteOptions& o) {
+  const json scene = json::parse(read_file(o.scene_file), nullptr, false);
+  if (scene.is_discarded()) {
+    std::cerr << "error: " << o.scene_file << ": malformed JSON\n";
+    exit_with(kExitUsage);
+  }
+  RpcClient client(server_address(o.server));
+  json params{{"scene", scene}, {"priority", o.priority}};
+  if (!o.job_id.empty()) params["id"] = o.job_id;
+  const json job = client.call("job.submit", with_token(params, o));
+  if (o.json) {
+    std::cout << job.dump() << '\n' << std::flush;
+  } else {
+    std::cout << job.at("id").get<std::string>() << '\n' << std::flush;
+  }
+  if (!o.watch) return;
+  if (const int code = outcome(follow_job(client, job.at("id"), 0, o.json))) exit_with(code);
+}
+
+void watch(const RemoteOptions& o) {
+  RpcClient client(server_address(o.server));
+  if (const int code = outcome(follow_job(client, o.id, o.from_seq, o.json))) exit_with(code);
+}
+
+void info(const RemoteOptions& o) {
+  const json i = RpcClient(server_address(o.server)).call("server.info");
+  if (o.json) {
+    std::cout << i.dump() << '\n';
+  } else {
+    std::cout << i.at("name").get<std::string>() << ' ' << i.at("version").get<std::string>()
+              << ": " << i.at("workers") << " workers, " << i.at("running") << " running, "
+              << i.at("queued") << " queued, " << i.at("connections") << " connections\n";
+  }
+}
+
+void status(const RemoteOptions& o) {
+  print(o, RpcClient(server_address(o.server)).call("job.status", {{"id", o.id}}));
+}
+
+void list(const RemoteOptions& o) {
+  json params = json::object();
+  if (!o.state.empty()) params["state"] = o.state;
+  const json listed = RpcClient(server_address(o.server)).call("job.list", params);
+  for (const json& job : listed.at("jobs")) print(o, job);
+}
+
+void cancel(const RemoteOptions& o) {
+  const json params = with_token({{"id", o.id}}, o);
+  print(o, RpcClient(server_address(o.server)).call("job.cancel", params));
+}
+
+void result(const RemoteOptions& o) {
+  const json r = RpcClient(server_address(o.server)).call("job.result", {{"id", o.id}});
+  if (o.json) {
+    std::cout << r.dump() << '\n';
+  } else if (r.contains("summary")) {
+    std::cout << r.at("summary").dump(2) << '\n';
+  }
+  if (const int code = outcome(r.at("state"))) exit_with(code);
+}
+
+// A subcommand with the options every remote command shares; `run` does its work.
+CLI::App* add(CLI::App& app, const std::string& name, const std::string& help,
+              const std::shared_ptr<RemoteOptions>& o, void (*run)(const RemoteOptions&)) {
+  CLI::App* cmd = app.add_subcommand(name, help);
+  cmd->add_option("--server", o->server, "grainstormd address HOST:PORT (or $GRAINSTORM_SERVER)");
+  cmd->add_flag("--json", o->json, "One JSON object per line, for scripts");
+  cmd->callback([o, run] {
+    try {
+      run(*o);
+    } catch (const rpc::Error& e) {
+      report(e);
+    }
+  });
+  return cmd;
+}
+
+void add_token_option(CLI::App* cmd, RemoteOptions& o) {
+  cmd->add_option("--token-file", o.token_file,
+                  "File with the server's token (or $GRAINSTORM_TOKEN)")
+      ->check(CLI::ExistingFile);
+}
+
+}  // namespace
+
+void add_remote_commands(CLI::App& app) {
+  auto o = std::make_shared<RemoteOptions>();
+  CLI::App* sub = add(app, "submit", "Queue a scene on grainstormd; prints the job id", o, submit);
+  sub->add_option("scene", o->scene_file, "Scene JSON file")->required()->check(CLI::ExistingFile);
+  sub->add_flag("--watch", o->watch,
+                "Stream its frames until it ends; exit 0 only if it succeeded");
+  sub->add_option("--priority", o->priority, "Higher runs first (default 0)");
+  sub->add_option("--id", o->job_id, "Your own job id: submitting it again is a no-op");
+  add_token_option(sub, *o);
+
+  CLI::App* w = add(app, "watch",
+                    "Stream a job's frames until it ends; exit 0 only if it succeeded", o, watch);
+  w->add_option("id", o->id, "Job id")->required();
+  w->add_option("--from-seq", o->from_seq, "First frame to show (replayed from the store)");
+
+  add(app, "info", "Ask grainstormd how it is (exit 0 when it answers: a health check)", o, info);
+  add(app, "status", "Show a job's state and progress", o, status)
+      ->add_option("id", o->id, "Job id")
+      ->required();
+  add(app, "list", "List jobs, newest first", o, list)
+      ->add_option("--state", o->state, "Only jobs in this state")
+      ->check(CLI::IsMember({"queued", "running", "succeeded", "failed", "cancelled"}));
+  CLI::App* c = add(app, "cancel", "Cancel a queued or running job", o, cancel);
+  c->add_option("id", o->id, "Job id")->required();
+  add_token_option(c, *o);
+  add(app, "result", "Print a finished job's summary; exit 0 only if it succeeded", o, result)
+      ->add_option("id", o->id, "Job id")
+      ->required();
+}
+
+}  // namespace grainstorm::client

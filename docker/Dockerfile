@@ -1,0 +1,34 @@
+# grainstormd in a container. Build from the repository root:
+#   docker build -f docker/Dockerfile -t grainstorm .
+# The build stage runs the same scripts as the README (scripts/install-deps.sh, scripts/build.sh),
+# so a native CI run of those scripts exercises every build step of this image.
+
+FROM debian:bookworm AS build
+WORKDIR /src
+# Dependencies first: this layer stays cached until the package list changes.
+COPY scripts/install-deps.sh scripts/install-deps.sh
+RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
+COPY . .
+RUN scripts/build.sh release
+
+FROM debian:bookworm-slim AS runtime
+# Only the shared libraries the two binaries link (ldd build/release/server/grainstormd).
+RUN apt-get update -qq \
+    && apt-get install -y -qq --no-install-recommends libspdlog1.10 libfmt9 libsqlite3-0 \
+    && rm -rf /var/lib/apt/lists/* \
+    && groupadd --system grainstorm \
+    && useradd --system --gid grainstorm --home-dir /var/lib/grainstorm --create-home grainstorm
+COPY --from=build /src/build/release/server/grainstormd /usr/local/bin/grainstormd
+COPY --from=build /src/build/release/client/grainstorm /usr/local/bin/grainstorm
+COPY --from=build /src/scenes /usr/local/share/grainstorm/scenes
+
+USER grainstorm
+VOLUME ["/var/lib/grainstorm"]
+EXPOSE 7878
+ENV GRAINSTORM_SERVER=127.0.0.1:7878
+# Inside a container the daemon must listen on all interfaces to be reachable through a published
+# port; publish it on the host's loopback (compose.yaml does) or set --token-file.
+ENTRYPOINT ["/usr/local/bin/grainstormd", "--listen", "0.0.0.0", "--port", "7878", \
+            "--data", "/var/lib/grainstorm"]
+HEALTHCHECK --interval=30s --timeout=5s --start-period=5s --retries=3 \
+    CMD ["/usr/local/bin/grainstorm", "info", "--server", "127.0.0.1:7878"]
