@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
   const auto n = static_cast<double>(sim.scene().grains.initial.size());
   double sum = 0.0;
   for (int run = 1; run <= 2; ++run) {
+    const auto builds = sim.neighbor_builds();
     const auto start = std::chrono::steady_clock::now();
     sim.advance(steps);
     const double wall =
@@ -89,8 +90,9 @@ int main(int argc, char** argv) {
     sum += rate;
     std::fprintf(stderr,
                  "  grainstorm run%d: %.0f grains x %ld steps in %.2f s -> %.4g particle-steps/s"
-                 "  (mean height %.2f d, KE %.3f m g d per grain)\n",
-                 run, n, steps, wall, rate, f.bed_height, f.kinetic_energy);
+                 "  (mean height %.2f d, KE %.3f m g d per grain, %.1f steps per list build)\n",
+                 run, n, steps, wall, rate, f.bed_height, f.kinetic_energy,
+                 static_cast<double>(steps) / static_cast<double>(sim.neighbor_builds() - builds));
   }
   std::printf("grainstorm %.0f %.4g\n", n, sum / 2.0);
 }

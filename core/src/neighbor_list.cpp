@@ -6,14 +6,9 @@
 namespace grainstorm {
 
 namespace {
-std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (std::uint64_t{a} << 32) | b;
-}
-
 // Half stencil: (dx, dy, dz) with dz > 0, or dz == 0 and dy > 0, or dz == dy == 0 and dx > 0.
-constexpr int kForward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},  {-1, -1, 1},
-                                 {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},
+constexpr int kForward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0}, {-1, -1, 1},
+                                 {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
                                  {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
 }  // namespace
 
@@ -96,20 +91,41 @@ void NeighborList::collect_touching() {
   touching_.clear();
   for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
     for (std::int64_t k = start_[i]; k < start_[i + 1]; ++k) {
-      if (history_[k] > 0.0) {
-        touching_.push_back({pair_key(id0_[i], id0_[neighbor_[k]]), history_[k]});
-      }
+      if (history_[k] > 0.0) touching_.push_back({id0_[i], id0_[neighbor_[k]], history_[k]});
     }
   }
-  std::sort(touching_.begin(), touching_.end(),
-            [](const Touching& a, const Touching& b) { return a.key < b.key; });
 }
 
-double NeighborList::carried_history(std::uint32_t id_a, std::uint32_t id_b) const {
-  const std::uint64_t key = pair_key(id_a, id_b);
-  const auto it = std::lower_bound(touching_.begin(), touching_.end(), key,
-                                   [](const Touching& t, std::uint64_t k) { return t.key < k; });
-  return (it != touching_.end() && it->key == key) ? it->history : 0.0;
+// Files each carried contact under both of its grains' new slots (a counting sort), so the pair
+// search finds a pair's history among the few contacts of its owner.
+void NeighborList::index_touching(const GrainState& g) {
+  slot_of_id_.assign(g.id.size(), UINT32_MAX);
+  for (std::int64_t i = 0; i < g.active; ++i) slot_of_id_[g.id[i]] = static_cast<std::uint32_t>(i);
+  partner_start_.assign(static_cast<std::size_t>(g.active + 1), 0);
+  const auto in_box = [&](const Touching& t) {
+    return slot_of_id_[t.a] != UINT32_MAX && slot_of_id_[t.b] != UINT32_MAX;
+  };
+  for (const Touching& t : touching_) {
+    if (!in_box(t)) continue;
+    ++partner_start_[slot_of_id_[t.a] + 1];
+    ++partner_start_[slot_of_id_[t.b] + 1];
+  }
+  for (std::int64_t i = 0; i < g.active; ++i) partner_start_[i + 1] += partner_start_[i];
+  partners_.resize(static_cast<std::size_t>(partner_start_[g.active]));
+  std::vector<std::int64_t> fill(partner_start_.begin(), partner_start_.end() - 1);
+  for (const Touching& t : touching_) {
+    if (!in_box(t)) continue;
+    const std::uint32_t sa = slot_of_id_[t.a], sb = slot_of_id_[t.b];
+    partners_[fill[sa]++] = {sb, t.history};
+    partners_[fill[sb]++] = {sa, t.history};
+  }
+}
+
+double NeighborList::carried_history(std::int64_t i, std::int64_t j) const {
+  for (std::int64_t k = partner_start_[i]; k < partner_start_[i + 1]; ++k) {
+    if (partners_[k].slot == j) return partners_[k].history;
+  }
+  return 0.0;
 }
 
 int NeighborList::stencil(std::int64_t cell, std::array<Stencil, 13>& out) const {
@@ -137,42 +153,74 @@ int NeighborList::stencil(std::int64_t cell, std::array<Stencil, 13>& out) const
   return count;
 }
 
+void NeighborList::tabulate_stencils() {
+  const std::array<int, 3> shape{ncx_, ncy_, ncz_};
+  if (shape == tabulated_shape_) return;
+  tabulated_shape_ = shape;
+  const auto ncells = static_cast<std::size_t>(cell_start_.size() - 1);
+  stencils_.resize(ncells);
+  stencil_count_.resize(ncells);
+  for (std::size_t c = 0; c < ncells; ++c) {
+    stencil_count_[c] =
+        static_cast<std::uint8_t>(stencil(static_cast<std::int64_t>(c), stencils_[c]));
+  }
+}
+
 void NeighborList::find_pairs(const GrainState& g, std::int64_t begin, std::int64_t end,
                               Part& part) const {
+  part.count.assign(static_cast<std::size_t>(end - begin), 0);
   part.neighbor.clear();
   part.image.clear();
-  part.history.clear();
-  part.count.assign(static_cast<std::size_t>(end - begin), 0);
-  const bool carry = !touching_.empty();
-  const auto consider = [&](std::int64_t i, std::int64_t j, std::uint8_t image) {
-    const double dx = g.x[j] + image_dx_[image] - g.x[i];
-    const double dy = g.y[j] + image_dy_[image] - g.y[i];
-    const double dz = g.z[j] - g.z[i];
-    const double touch = g.radius[i] + g.radius[j];
-    const double reach = touch + skin_;
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    if (d2 >= reach * reach) return false;
-    part.neighbor.push_back(static_cast<std::uint32_t>(j));
-    part.image.push_back(image);
-    // Only a pair that overlaps now can have been touching at the last force evaluation.
-    part.history.push_back(carry && d2 < touch * touch ? carried_history(g.id[i], g.id[j]) : 0.0);
-    return true;
+  std::size_t at = 0;
+  const double* x = g.x.data();
+  const double* y = g.y.data();
+  const double* z = g.z.data();
+  const double* r = g.radius.data();
+  // Candidates are written unconditionally and kept by advancing `at`: no branch to mispredict.
+  const auto scan = [&](std::int64_t i, std::int64_t first, std::int64_t last, std::uint8_t image) {
+    const double xi = x[i] - image_dx_[image], yi = y[i] - image_dy_[image], zi = z[i];
+    const double ri = r[i] + skin_;
+    std::uint32_t* nb = part.neighbor.data();
+    std::uint8_t* im = part.image.data();
+    for (std::int64_t j = first; j < last; ++j) {
+      const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
+      const double reach = ri + r[j];
+      nb[at] = static_cast<std::uint32_t>(j);
+      im[at] = image;
+      at += (dx * dx + dy * dy + dz * dz < reach * reach);
+    }
   };
-  std::array<Stencil, 13> near;
-  int stencils = 0;
-  std::int64_t cell = -1;
   for (std::int64_t i = begin; i < end; ++i) {
-    if (cell_of_[i] != cell) {
-      cell = cell_of_[i];
-      stencils = stencil(cell, near);
-    }
-    std::int64_t& found = part.count[i - begin];
-    for (std::int64_t j = i + 1; j < cell_start_[cell + 1]; ++j) found += consider(i, j, 4);
+    const std::int64_t cell = cell_of_[i];
+    const auto& near = stencils_[cell];
+    const int stencils = stencil_count_[cell];
+    std::int64_t candidates = cell_start_[cell + 1] - i;
     for (int s = 0; s < stencils; ++s) {
-      for (std::int64_t j = cell_start_[near[s].cell]; j < cell_start_[near[s].cell + 1]; ++j) {
-        found += consider(i, j, near[s].image);
-      }
+      candidates += cell_start_[near[s].cell + 1] - cell_start_[near[s].cell];
     }
+    if (part.neighbor.size() < at + static_cast<std::size_t>(candidates)) {
+      part.neighbor.resize(2 * (at + static_cast<std::size_t>(candidates)));
+      part.image.resize(part.neighbor.size());
+    }
+    const std::size_t first = at;
+    scan(i, i + 1, cell_start_[cell + 1], 4);
+    for (int s = 0; s < stencils; ++s) {
+      scan(i, cell_start_[near[s].cell], cell_start_[near[s].cell + 1], near[s].image);
+    }
+    part.count[i - begin] = static_cast<std::int64_t>(at - first);
+  }
+  part.neighbor.resize(at);
+  part.image.resize(at);
+  part.history.assign(at, 0.0);
+  if (partners_.empty()) return;
+  std::size_t k = 0;
+  for (std::int64_t i = begin; i < end; ++i) {
+    const std::size_t owned_end = k + static_cast<std::size_t>(part.count[i - begin]);
+    if (partner_start_[i] == partner_start_[i + 1]) {
+      k = owned_end;
+      continue;
+    }
+    for (; k < owned_end; ++k) part.history[k] = carried_history(i, part.neighbor[k]);
   }
 }
 
@@ -186,9 +234,11 @@ void NeighborList::gather(const std::vector<Part>& parts, std::int64_t active) {
   std::size_t at = 0;
   std::int64_t slot = 0;
   for (const auto& p : parts) {
-    std::copy(p.neighbor.begin(), p.neighbor.end(), neighbor_.begin() + static_cast<std::ptrdiff_t>(at));
+    std::copy(p.neighbor.begin(), p.neighbor.end(),
+              neighbor_.begin() + static_cast<std::ptrdiff_t>(at));
     std::copy(p.image.begin(), p.image.end(), image_.begin() + static_cast<std::ptrdiff_t>(at));
-    std::copy(p.history.begin(), p.history.end(), history_.begin() + static_cast<std::ptrdiff_t>(at));
+    std::copy(p.history.begin(), p.history.end(),
+              history_.begin() + static_cast<std::ptrdiff_t>(at));
     at += p.neighbor.size();
     for (std::int64_t c : p.count) {
       start_[slot + 1] = start_[slot] + c;
@@ -201,6 +251,8 @@ void NeighborList::rebuild(GrainState& g, ThreadTeam& team) {
   collect_touching();
   wrap(g);
   sort_into_cells(g);
+  tabulate_stencils();
+  index_touching(g);
   parts_.resize(static_cast<std::size_t>(team.size()));
   team.parallel_for(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
     find_pairs(g, begin, end, parts_[part]);

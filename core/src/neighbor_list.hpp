@@ -39,8 +39,12 @@ class NeighborList {
   double image_dy_[9] = {};
 
  private:
-  struct Touching {
-    std::uint64_t key;  // (lower id << 32) | higher id
+  struct Touching {  // a contact of the last list, by grain id
+    std::uint32_t a, b;
+    double history;
+  };
+  struct Partner {  // after reordering: one end's view of a carried contact
+    std::uint32_t slot;
     double history;
   };
   struct Stencil {  // a forward neighbour cell of some cell, with the image of its grains
@@ -58,7 +62,9 @@ class NeighborList {
   void sort_into_cells(GrainState& g);
   void collect_touching();
   int stencil(std::int64_t cell, std::array<Stencil, 13>& out) const;
-  double carried_history(std::uint32_t id_a, std::uint32_t id_b) const;
+  void tabulate_stencils();
+  void index_touching(const GrainState& g);
+  double carried_history(std::int64_t i, std::int64_t j) const;
   // The pairs owned by slots [begin, end).
   void find_pairs(const GrainState& g, std::int64_t begin, std::int64_t end, Part& part) const;
   void gather(const std::vector<Part>& parts, std::int64_t active);
@@ -75,7 +81,14 @@ class NeighborList {
   std::vector<double> x0_, y0_, z0s_;  // positions at the last build
   std::vector<std::uint32_t> id0_;     // grain ids by slot at the last build
   std::vector<Touching> touching_;
+  std::vector<std::uint32_t> slot_of_id_;
+  std::vector<std::int64_t> partner_start_;  // CSR by slot into partners_
+  std::vector<Partner> partners_;
   std::vector<Part> parts_;
+  // Every cell's forward neighbours, recomputed only when the grid's shape changes.
+  std::vector<std::array<Stencil, 13>> stencils_;
+  std::vector<std::uint8_t> stencil_count_;
+  std::array<int, 3> tabulated_shape_{0, 0, 0};
 };
 
 }  // namespace grainstorm

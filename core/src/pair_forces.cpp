@@ -129,7 +129,7 @@ class PairKernel final : public PairForces {
         const double dist2 = dx * dx + dy * dy + dz * dz;
         double& history = nl.history_[k];
         if (dist2 >= reach * reach) {
-          history = 0.0;
+          if (history != 0.0) history = 0.0;  // most pairs stay apart: spare the store
           continue;
         }
         const double dist = std::sqrt(dist2);
@@ -137,8 +137,8 @@ class PairKernel final : public PairForces {
         const double inv = dist > 0.0 ? 1.0 / dist : 0.0;
         const double nx = dx * inv, ny = dy * inv, nz = dist > 0.0 ? dz * inv : 1.0;
         const double delta = reach - dist;
-        const double approach = (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny +
-                                (g.vz[i] - g.vz[j]) * nz;
+        const double approach =
+            (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny + (g.vz[i] - g.vz[j]) * nz;
         const double m_red = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
         const bool onset = history <= 0.0;
         const double f = law_.force(delta, approach, m_red, history);

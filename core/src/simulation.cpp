@@ -44,37 +44,44 @@ struct Simulation::Impl {
       world.neighbors.rebuild(g, world.team);
       world.rebuild_needed = false;
     }
-    std::fill(g.fx.begin(), g.fx.end(), 0.0);
-    std::fill(g.fy.begin(), g.fy.end(), 0.0);
-    std::fill(g.fz.begin(), g.fz.end(), 0.0);
     pairs->compute(world);
     for (auto& e : effects) e.effect->add_forces(world);
   }
 
-  void kick(double half_dt) {
+  // The step's first half kick and the drift in one pass; the forces are used up here, so they
+  // are cleared in the same pass for the force computation that follows.
+  void kick_drift(double half_dt, double dt) {
     GrainState& g = world.grains;
-    for (std::int64_t i = 0; i < g.active; ++i) {
-      const double a = half_dt * g.inv_mass[i];
-      g.vx[i] += a * g.fx[i];
-      g.vy[i] += a * g.fy[i];
-      g.vz[i] += a * g.fz[i];
-    }
+    world.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
+      for (std::int64_t i = begin; i < end; ++i) {
+        const double a = half_dt * g.inv_mass[i];
+        g.vx[i] += a * g.fx[i];
+        g.vy[i] += a * g.fy[i];
+        g.vz[i] += a * g.fz[i];
+        g.fx[i] = g.fy[i] = g.fz[i] = 0.0;
+        g.x[i] += dt * g.vx[i];
+        g.y[i] += dt * g.vy[i];
+        g.z[i] += dt * g.vz[i];
+      }
+    });
   }
 
-  void drift(double dt) {
+  void kick(double half_dt) {
     GrainState& g = world.grains;
-    for (std::int64_t i = 0; i < g.active; ++i) {
-      g.x[i] += dt * g.vx[i];
-      g.y[i] += dt * g.vy[i];
-      g.z[i] += dt * g.vz[i];
-    }
+    world.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
+      for (std::int64_t i = begin; i < end; ++i) {
+        const double a = half_dt * g.inv_mass[i];
+        g.vx[i] += a * g.fx[i];
+        g.vy[i] += a * g.fy[i];
+        g.vz[i] += a * g.fz[i];
+      }
+    });
   }
 
   // Velocity Verlet: half kick, drift, boundaries, forces at the new positions, half kick.
   void step_once() {
     const double dt = world.dt;
-    kick(0.5 * dt);
-    drift(dt);
+    kick_drift(0.5 * dt, dt);
     ++world.step;
     world.time = static_cast<double>(world.step) * dt;
     for (auto& e : effects) e.effect->after_drift(world);
@@ -151,6 +158,10 @@ double Simulation::dt() const {
 }
 const Scene& Simulation::scene() const {
   return impl_->scene;
+}
+
+std::int64_t Simulation::neighbor_builds() const {
+  return impl_->world.neighbors.builds();
 }
 
 Snapshot Simulation::snapshot() const {

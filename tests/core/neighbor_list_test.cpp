@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "rng.hpp"
@@ -72,7 +72,9 @@ TEST(NeighborList, CompleteAndUniqueWalls) {
   expect_complete(false, 8.0, 8.0);
 }
 
-TEST(NeighborList, CompleteAndUniqueWithThreeThreads) { expect_complete(true, 8.0, 8.0, 3); }
+TEST(NeighborList, CompleteAndUniqueWithThreeThreads) {
+  expect_complete(true, 8.0, 8.0, 3);
+}
 
 TEST(NeighborList, SortsGrainsIntoCellOrder) {
   GrainState g = random_grains(300, 8.0, 8.0, 12.0, 4);

@@ -97,6 +97,8 @@ class Simulation {
   Snapshot snapshot() const;
   ChargeLedger ledger() const;
   Energy energy() const;
+  // Neighbour-list builds so far (performance diagnostics: steps per build).
+  std::int64_t neighbor_builds() const;
 
  private:
   struct Impl;
