@@ -3,7 +3,7 @@
 // t_c = pi sqrt(m/2 / k), skin, vibrating floor (A = 0.5 d, peak speed 2.7 sqrt(g d)) and lid at
 // 60 d. Like their decks: untimed settling, then two timed runs.
 // Usage: peer_bed DATAFILE [NSETTLE] [NRUN] [THREADS] [SKIN]
-// Prints: grainstorm N particle_steps_per_s   (and each run, with mean height and KE, on stderr)
+// Prints: grainstorm N particle_steps_per_s mean_height kinetic_energy_per_grain (runs on stderr)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -78,21 +78,30 @@ int main(int argc, char** argv) {
   grainstorm::Simulation sim(peer_scene(argv[1], threads, skin));
   sim.advance(settle);
   const auto n = static_cast<double>(sim.scene().grains.initial.size());
-  double sum = 0.0;
+  // Sampled every tenth of a run, like the decks' thermo output, for the physics comparison.
+  double sum = 0.0, height = 0.0, kinetic = 0.0;
+  int samples = 0;
   for (int run = 1; run <= 2; ++run) {
     const auto builds = sim.neighbor_builds();
-    const auto start = std::chrono::steady_clock::now();
-    sim.advance(steps);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const grainstorm::Frame f = sim.frame();
-    const double rate = n * static_cast<double>(steps) / wall;
+    double wall = 0.0;
+    for (int part = 0; part < 10; ++part) {
+      const auto start = std::chrono::steady_clock::now();
+      sim.advance(steps / 10);
+      wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const grainstorm::Frame f = sim.frame();
+      height += f.bed_height;
+      kinetic += f.kinetic_energy;
+      ++samples;
+    }
+    const double rate = n * static_cast<double>(steps / 10 * 10) / wall;
     sum += rate;
     std::fprintf(stderr,
                  "  grainstorm run%d: %.0f grains x %ld steps in %.2f s -> %.4g particle-steps/s"
-                 "  (mean height %.2f d, KE %.3f m g d per grain, %.1f steps per list build)\n",
-                 run, n, steps, wall, rate, f.bed_height, f.kinetic_energy,
+                 " (%.1f steps per list build)\n",
+                 run, n, steps / 10 * 10, wall, rate,
                  static_cast<double>(steps) / static_cast<double>(sim.neighbor_builds() - builds));
   }
-  std::printf("grainstorm %.0f %.4g\n", n, sum / 2.0);
+  // Same columns as the peers' lines, plus the mean height (d) and kinetic energy per grain.
+  std::printf("grainstorm %.0f %.4g %.3f %.3f\n", n, sum / 2.0, height / samples,
+              kinetic / samples);
 }

@@ -14,6 +14,7 @@ namespace grainstorm {
 // Walton-Braun partially latching spring: load along K1 delta, unload and reload along the steeper
 // K2 = K1 / e^2 line through (delta_max, K1 delta_max). Restitution is exactly e at any speed.
 struct WaltonBraun {
+  static constexpr bool kNeedsMass = false;  // the force does not depend on the masses
   double k1;
   double one_minus_e2;  // 1 - K1/K2
   double k2;
@@ -39,6 +40,7 @@ struct WaltonBraun {
 // Linear spring-dashpot with the damping that gives restitution e for an undamped-free contact,
 // clamped at F >= 0 (no cohesion), as LAMMPS' and LIGGGHTS' hooke models.
 struct SpringDashpot {
+  static constexpr bool kNeedsMass = true;
   double k;
   double damping_per_sqrt_mass;  // gamma = this * sqrt(m_red)
 

@@ -18,6 +18,9 @@ class Effect {
   virtual void after_drift(World&) {}
   // Adds body and wall forces to grains.f*.
   virtual void add_forces(World&) {}
+  // After each neighbour-list rebuild (grains were reordered; nobody moved more than the skin
+  // since): a chance to prune per-grain work.
+  virtual void after_rebuild(World&) {}
   // After the step is complete: removal and re-entry.
   virtual void end_step(World&) {}
   // Energy stored by this effect (gravitational, or elastic in wall contacts).

@@ -139,7 +139,8 @@ class PairKernel final : public PairForces {
         const double delta = reach - dist;
         const double approach =
             (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny + (g.vz[i] - g.vz[j]) * nz;
-        const double m_red = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
+        double m_red = 0.0;
+        if constexpr (Law::kNeedsMass) m_red = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
         const bool onset = history <= 0.0;
         const double f = law_.force(delta, approach, m_red, history);
         max_overlap = std::max(max_overlap, delta);

@@ -43,6 +43,7 @@ struct Simulation::Impl {
     if (world.rebuild_needed || world.neighbors.stale(g)) {
       world.neighbors.rebuild(g, world.team);
       world.rebuild_needed = false;
+      for (auto& e : effects) e.effect->after_rebuild(world);
     }
     pairs->compute(world);
     for (auto& e : effects) e.effect->add_forces(world);

@@ -31,12 +31,32 @@ template <class Law>
 class PlaneWalls final : public Effect {
  public:
   PlaneWalls(const Contact& c, std::vector<WallPlane> planes, WallMotion motion, World& w)
-      : law_(c), planes_(std::move(planes)), motion_(motion) {
+      : law_(c), planes_(std::move(planes)), motion_(motion), near_(planes_.size()) {
     for (const auto& p : planes_) w.grains.wall_history[p.slot].assign(w.grains.x.size(), 0.0);
   }
 
   void add_forces(World& w) override {
-    for (const auto& p : planes_) push(w, p);
+    for (std::size_t k = 0; k < planes_.size(); ++k) push(w, planes_[k], near_[k]);
+  }
+
+  // Between rebuilds no grain moves more than the skin, so only grains within the skin of the
+  // wall's nearest position can touch it; the rest are skipped until the next rebuild.
+  void after_rebuild(World& w) override {
+    GrainState& g = w.grains;
+    for (std::size_t k = 0; k < planes_.size(); ++k) {
+      const WallPlane& p = planes_[k];
+      const double nearest = p.position + p.side * motion_.amplitude;
+      const double* pos = coord(g, p.axis);
+      double* history = g.wall_history[p.slot].data();
+      near_[k].clear();
+      for (std::int64_t i = 0; i < g.active; ++i) {
+        if (p.side * (pos[i] - nearest) - g.radius[i] < w.scene.run.skin) {
+          near_[k].push_back(static_cast<std::uint32_t>(i));
+        } else {
+          history[i] = 0.0;
+        }
+      }
+    }
   }
 
   double potential_energy(const World& w) const override {
@@ -57,7 +77,7 @@ class PlaneWalls final : public Effect {
     return axis == 0 ? g.x.data() : axis == 1 ? g.y.data() : g.z.data();
   }
 
-  void push(World& w, const WallPlane& p) const {
+  void push(World& w, const WallPlane& p, const std::vector<std::uint32_t>& near) const {
     GrainState& g = w.grains;
     const double wall = p.position + motion_.offset(w.time);
     const double wall_speed = motion_.speed(w.time);
@@ -66,7 +86,7 @@ class PlaneWalls final : public Effect {
     double* force = p.axis == 0 ? g.fx.data() : p.axis == 1 ? g.fy.data() : g.fz.data();
     double* history = g.wall_history[p.slot].data();
     double max_overlap = w.max_overlap;
-    for (std::int64_t i = 0; i < g.active; ++i) {
+    for (const std::uint32_t i : near) {
       const double delta = g.radius[i] - p.side * (pos[i] - wall);
       if (delta <= 0.0) {
         history[i] = 0.0;
@@ -85,6 +105,7 @@ class PlaneWalls final : public Effect {
   Law law_;
   std::vector<WallPlane> planes_;
   WallMotion motion_;
+  std::vector<std::vector<std::uint32_t>> near_;  // per plane: slots that may touch it
 };
 
 // The walls of `planes` with the scene's contact law.
