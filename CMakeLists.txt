@@ -28,6 +28,7 @@ enable_testing()
 
 add_subdirectory(core)
 add_subdirectory(protocol)
+add_subdirectory(analysis)
 add_subdirectory(client)
 if(GRAINSTORM_BUILD_SERVER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/server/CMakeLists.txt)
   add_subdirectory(server)
