@@ -9,5 +9,6 @@ add_executable(grainstorm
   human_output.cpp
   progress_bar.cpp
   interrupt.cpp
-  run_files.cpp)
-target_link_libraries(grainstorm PRIVATE Boost::headers grainstorm_protocol CLI11::CLI11 grainstorm_warnings)
+  run_files.cpp
+  sweep_command.cpp)
+target_link_libraries(grainstorm PRIVATE Boost::headers grainstorm_protocol grainstorm_analysis CLI11::CLI11 grainstorm_warnings)

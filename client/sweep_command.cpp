@@ -1,0 +1,212 @@
+// grainstorm sweep BASE.json --out DIR [grid options]: a base scene over a parameter grid with an
+// ensemble of seeds per point, runs in parallel (one thread per run), files as docs/cli.md lists.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "commands.hpp"
+#include "grainstorm/analysis/snapshot_io.hpp"
+#include "grainstorm/analysis/sweep_output.hpp"
+#include "grainstorm/analysis/sweep_runner.hpp"
+#include "grainstorm/protocol/scene_json.hpp"
+#include "interrupt.hpp"
+#include "scene_file.hpp"
+
+namespace grainstorm::client {
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace an = grainstorm::analysis;
+
+struct SweepOptions {
+  std::string scene_file;
+  std::string out_dir;
+  std::string layers, qstar, rules, boxes, sides;
+  an::SweepGrid grid;
+  std::int64_t steps = 0, warmup = -1, every = 0;
+  int jobs = 0;
+  bool snapshots = false;
+  bool series = false;
+};
+
+template <class T>
+std::vector<T> parse_names(const std::string& text, const char* what, T first, T second,
+                           const char* first_name, const char* second_name) {
+  std::vector<T> out;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    if (item == first_name)
+      out.push_back(first);
+    else if (item == second_name)
+      out.push_back(second);
+    else
+      throw CLI::ValidationError(what, "unknown value " + item);
+  }
+  return out;
+}
+
+std::vector<double> numbers(const std::string& text, const char* what) {
+  if (text.empty()) return {};
+  try {
+    return an::parse_number_list(text);
+  } catch (const std::exception& e) {
+    throw CLI::ValidationError(what, e.what());
+  }
+}
+
+an::SweepGrid make_grid(const SweepOptions& o) {
+  an::SweepGrid g = o.grid;
+  g.layers = numbers(o.layers, "--layers");
+  g.levitation_charge = numbers(o.qstar, "--qstar");
+  g.box = numbers(o.boxes, "--box");
+  if (!o.rules.empty())
+    g.rules =
+        parse_names(o.rules, "--rule", ChargeRule::share, ChargeRule::erase, "share", "erase");
+  if (!o.sides.empty())
+    g.sides = parse_names(o.sides, "--sides", Sides::periodic, Sides::walls, "periodic", "walls");
+  if (o.steps > 0) g.steps = o.steps;
+  if (o.warmup >= 0) g.warmup_steps = o.warmup;
+  if (o.every > 0) g.every = o.every;
+  return g;
+}
+
+an::SweepPlan plan_or_exit(const SweepOptions& o) {
+  const Scene base = load_scene(o.scene_file);
+  try {
+    return an::expand(protocol::to_json(base), make_grid(o));
+  } catch (const protocol::ValidationError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    exit_with(kExitUsage);
+  }
+}
+
+std::ofstream open_out(const fs::path& file) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+  return out;
+}
+
+std::string run_stem(const an::RunSpec& spec) {
+  std::ostringstream s;
+  s << "run-" << std::setw(4) << std::setfill('0') << spec.index << "-L" << spec.at.layers << "-Q"
+    << spec.at.levitation_charge << '-' << an::rule_name(spec.at.rule) << "-box" << spec.at.box
+    << '-' << an::sides_name(spec.at.sides) << "-s" << spec.seed;
+  return s.str();
+}
+
+void write_snapshot(const fs::path& dir, const an::RunSpec& spec, const an::RunResult& r) {
+  const an::SnapshotInfo info{spec.scene.name, r.time, spec.scene.box,
+                              spec.scene.output.profile_height};
+  std::ofstream vtk = open_out(dir / (run_stem(spec) + ".vtk"));
+  an::write_vtk(vtk, *r.final_state, info);
+  std::ofstream xyz = open_out(dir / (run_stem(spec) + ".xyz"));
+  an::write_extxyz(xyz, *r.final_state, info);
+}
+
+void progress(std::size_t done, std::size_t total, const an::RunSpec& spec,
+              const an::RunResult& r) {
+  std::ostringstream line;
+  line << '[' << done << '/' << total << "] L " << spec.at.layers << " Q* "
+       << spec.at.levitation_charge << ' ' << an::rule_name(spec.at.rule) << " box " << spec.at.box
+       << ' ' << an::sides_name(spec.at.sides) << " seed " << spec.seed << ':';
+  line << std::fixed << std::setprecision(2);
+  if (const Estimate* q = r.metric("mean_abs_charge")) line << " |Q| " << q->mean;
+  line << " lev " << r.metric("levitated")->mean << " (" << std::setprecision(1) << r.wall_seconds
+       << " s)";
+  std::cerr << line.str() << '\n';
+}
+
+void sweep(const SweepOptions& o) {
+  const an::SweepPlan plan = plan_or_exit(o);
+  const fs::path dir = o.out_dir;
+  fs::create_directories(dir);
+  if (o.snapshots) fs::create_directories(dir / "snapshots");
+  if (o.series) fs::create_directories(dir / "series");
+  std::ofstream csv = open_out(dir / "runs.csv");
+  std::ofstream jsonl = open_out(dir / "runs.jsonl");
+  an::write_runs_csv_header(csv);
+
+  an::RunnerOptions ro;
+  ro.jobs =
+      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ro.keep_final_state = o.snapshots;
+  InterruptGuard interrupt;
+  ro.stop = [&interrupt] { return interrupt.raised(); };
+  std::cerr << "sweep: " << plan.points.size() << " points, " << plan.runs.size() << " runs, "
+            << ro.jobs << " threads\n";
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t finished = 0;
+  const auto results =
+      an::run_sweep(plan, ro, [&](const an::RunSpec& spec, const an::RunResult& r) {
+        an::write_runs_csv_row(csv, spec, r);
+        csv.flush();
+        jsonl << an::run_json(spec, r).dump() << '\n' << std::flush;
+        if (o.snapshots && r.final_state) write_snapshot(dir / "snapshots", spec, r);
+        if (o.series) {
+          std::ofstream s = open_out(dir / "series" / (run_stem(spec) + ".csv"));
+          an::write_series_csv(s, r);
+        }
+        progress(++finished, plan.runs.size(), spec, r);
+      });
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const auto points = an::aggregate(plan, results);
+  std::ofstream pcsv = open_out(dir / "points.csv");
+  an::write_points_csv(pcsv, points);
+  open_out(dir / "points.json") << an::points_json(points).dump(1) << '\n';
+  open_out(dir / "fits.json") << an::fits_json(an::fit_depth_groups(points)).dump(1) << '\n';
+  open_out(dir / "sweep.json") << nlohmann::json{{"base",
+                                                  protocol::to_json(plan.runs.front().scene)},
+                                                 {"points", plan.points.size()},
+                                                 {"runs", plan.runs.size()},
+                                                 {"finished", finished},
+                                                 {"jobs", ro.jobs},
+                                                 {"wall_seconds", wall}}
+                                      .dump(1)
+                               << '\n';
+  std::cerr << "sweep: " << finished << " runs in " << std::fixed << std::setprecision(1) << wall
+            << " s, results in " << dir.string() << '\n';
+  if (interrupt.raised()) exit_with(kExitInterrupted);
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app) {
+  auto o = std::make_shared<SweepOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "Run a scene over a parameter grid with an ensemble of seeds, in parallel");
+  cmd->add_option("scene", o->scene_file, "Base scene JSON file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out_dir, "Output directory")->required();
+  cmd->add_option("--layers", o->layers, "Bed depths: list or first:last:step, e.g. 1:20:1");
+  cmd->add_option("--qstar", o->qstar, "Levitation charges Q* (effects.field.levitation_charge)");
+  cmd->add_option("--rule", o->rules, "Neutralization rules: share,erase");
+  cmd->add_option("--box", o->boxes, "Square box sizes (box.x = box.y), e.g. 8,11,13");
+  cmd->add_option("--sides", o->sides, "periodic,walls");
+  cmd->add_option("--seeds", o->grid.seeds, "Runs per point (seeds first-seed, first-seed+1, ...)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--first-seed", o->grid.first_seed, "First seed of each ensemble");
+  cmd->add_option("--steps", o->steps, "Override run.steps")->check(CLI::PositiveNumber);
+  cmd->add_option("--warmup", o->warmup, "Override run.warmup_steps")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--every", o->every, "Override output.every")->check(CLI::PositiveNumber);
+  cmd->add_option("-j,--jobs", o->jobs, "Parallel runs (default: hardware threads)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--snapshots", o->snapshots,
+                "Write each run's final grains to snapshots/*.vtk and *.xyz");
+  cmd->add_flag("--series", o->series, "Write each run's frame series to series/*.csv");
+  cmd->callback([o] { sweep(*o); });
+}
+
+}  // namespace grainstorm::client
