@@ -16,7 +16,8 @@ add_executable(server_daemon_tests
   jobs_test.cpp
   protocol_errors_test.cpp
   streaming_test.cpp
-  durability_test.cpp)
+  durability_test.cpp
+  client_commands_test.cpp)
 target_include_directories(server_daemon_tests PRIVATE ../cli)
 target_compile_definitions(server_daemon_tests PRIVATE
   GRAINSTORMD="$<TARGET_FILE:grainstormd>" GRAINSTORM_CLI="$<TARGET_FILE:grainstorm>")
