@@ -22,15 +22,29 @@ NeighborList::NeighborList(double lx, double ly, bool periodic, double skin, dou
   }
 }
 
-bool NeighborList::stale(const GrainState& g) const {
+bool NeighborList::stale(const GrainState& g, ThreadTeam& team) const {
   if (static_cast<std::int64_t>(x0_.size()) != g.active) return true;
-  double first = 0.0, second = 0.0;  // the two largest squared displacements
-  for (std::int64_t i = 0; i < g.active; ++i) {
-    const double dx = g.x[i] - x0_[i], dy = g.y[i] - y0_[i], dz = g.z[i] - z0s_[i];
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    if (d2 > second) {
-      second = std::min(d2, first);
-      first = std::max(d2, first);
+  // The two largest squared displacements, per part, then over the parts.
+  std::vector<std::array<double, 2>> largest(static_cast<std::size_t>(team.size()), {0.0, 0.0});
+  team.parallel_for(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
+    double first = 0.0, second = 0.0;
+    for (std::int64_t i = begin; i < end; ++i) {
+      const double dx = g.x[i] - x0_[i], dy = g.y[i] - y0_[i], dz = g.z[i] - z0s_[i];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 > second) {
+        second = std::min(d2, first);
+        first = std::max(d2, first);
+      }
+    }
+    largest[part] = {first, second};
+  });
+  double first = 0.0, second = 0.0;
+  for (const auto& [a, b] : largest) {
+    for (const double d2 : {a, b}) {
+      if (d2 > second) {
+        second = std::min(d2, first);
+        first = std::max(d2, first);
+      }
     }
   }
   return std::sqrt(first) + std::sqrt(second) > skin_;

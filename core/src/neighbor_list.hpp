@@ -22,7 +22,7 @@ class NeighborList {
 
   // True when some pair may have come closer than the skin covers since the last build: the two
   // largest displacements together exceed the skin (no pair can close by more than that sum).
-  bool stale(const GrainState& g) const;
+  bool stale(const GrainState& g, ThreadTeam& team) const;
   // Wraps positions (if periodic), reorders grains into cell order, rebuilds the list and
   // carries the contact history over by grain id.
   void rebuild(GrainState& g, ThreadTeam& team);

@@ -10,10 +10,9 @@ namespace grainstorm {
 
 namespace {
 
-// Where the pair loop puts its results. One thread: straight into the grains. Several: each
-// thread into its own buffers, reduced afterwards in thread order (deterministic for a fixed
-// count); collisions are replayed in thread order, which is the serial order, so the charges are
-// the same bits whatever the thread count.
+// Where the pair loop puts its results. One thread: straight into the grains. Several: see
+// ThreadSink; collisions are replayed after the loop in thread order, which is the serial order
+// of the same pairs.
 struct DirectSink {
   World& w;
   double max_overlap;
@@ -34,33 +33,54 @@ struct DirectSink {
   }
 };
 
-struct ThreadBuffers {
-  std::vector<double> fx, fy, fz;
-  std::vector<std::int32_t> contacts;
+// One thread's view: it owns the slots [begin, end) and writes their forces directly (no other
+// thread writes there); what it adds to grains outside its range (neighbours across a range
+// boundary, a thin layer) is spilled and added afterwards in thread order.
+struct ThreadSink {
+  struct Spill {
+    std::int64_t slot;
+    double fx, fy, fz;
+  };
+  World* w = nullptr;
+  std::int64_t begin = 0, end = 0;
+  std::vector<Spill> spilled;
+  std::vector<std::int64_t> touched;  // contact counts outside the range, one entry per contact
   std::vector<std::pair<std::int64_t, std::int64_t>> collided;  // (upper, lower) in loop order
   double max_overlap = 0.0;
   std::int64_t collisions = 0;
 
-  void reset(std::size_t n, bool count_contacts) {
-    fx.assign(n, 0.0);
-    fy.assign(n, 0.0);
-    fz.assign(n, 0.0);
-    if (count_contacts) contacts.assign(n, 0);
+  void reset(World& world, std::int64_t b, std::int64_t e) {
+    w = &world;
+    begin = b;
+    end = e;
+    spilled.clear();
+    touched.clear();
     collided.clear();
+    max_overlap = world.max_overlap;
     collisions = 0;
   }
+  bool owns(std::int64_t i) const { return i >= begin && i < end; }
   void add(std::int64_t i, double x, double y, double z) {
-    fx[i] += x;
-    fy[i] += y;
-    fz[i] += z;
+    if (!owns(i)) {
+      spilled.push_back({i, x, y, z});
+      return;
+    }
+    w->grains.fx[i] += x;
+    w->grains.fy[i] += y;
+    w->grains.fz[i] += z;
   }
   template <class Charge>
   void collide(std::int64_t upper, std::int64_t lower) {
     collided.emplace_back(upper, lower);
   }
   void touch(std::int64_t i, std::int64_t j) {
-    ++contacts[i];
-    ++contacts[j];
+    for (const std::int64_t k : {i, j}) {
+      if (owns(k)) {
+        ++w->contacts[k];
+      } else {
+        touched.push_back(k);
+      }
+    }
   }
 };
 
@@ -79,14 +99,13 @@ class PairKernel final : public PairForces {
       w.counters.collisions += sink.collisions;
       return;
     }
-    buffers_.resize(static_cast<std::size_t>(w.team.size()));
+    sinks_.resize(static_cast<std::size_t>(w.team.size()));
     w.team.parallel_for(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
-      ThreadBuffers& b = buffers_[part];
-      b.reset(static_cast<std::size_t>(g.size()), kCountContacts);
-      b.max_overlap = w.max_overlap;
-      loop(w, begin, end, b);
+      ThreadSink& sink = sinks_[part];
+      sink.reset(w, begin, end);
+      loop(w, begin, end, sink);
     });
-    reduce(w);
+    merge(w);
   }
 
   double elastic_energy(const World& w) const override {
@@ -163,27 +182,24 @@ class PairKernel final : public PairForces {
     sink.collisions += collisions;
   }
 
-  void reduce(World& w) const {
+  // The spilled contributions, in thread order: deterministic for a fixed thread count.
+  void merge(World& w) const {
     GrainState& g = w.grains;
-    w.team.parallel_for(g.size(), [&](int, std::int64_t begin, std::int64_t end) {
-      for (const ThreadBuffers& b : buffers_) {
-        for (std::int64_t i = begin; i < end; ++i) {
-          g.fx[i] += b.fx[i];
-          g.fy[i] += b.fy[i];
-          g.fz[i] += b.fz[i];
-          if constexpr (kCountContacts) w.contacts[i] += b.contacts[i];
-        }
+    for (const ThreadSink& sink : sinks_) {
+      for (const auto& s : sink.spilled) {
+        g.fx[s.slot] += s.fx;
+        g.fy[s.slot] += s.fy;
+        g.fz[s.slot] += s.fz;
       }
-    });
-    for (const ThreadBuffers& b : buffers_) {
-      w.max_overlap = std::max(w.max_overlap, b.max_overlap);
-      w.counters.collisions += b.collisions;
-      for (const auto& [upper, lower] : b.collided) Charge::collide(g, upper, lower);
+      for (const std::int64_t k : sink.touched) ++w.contacts[k];
+      w.max_overlap = std::max(w.max_overlap, sink.max_overlap);
+      w.counters.collisions += sink.collisions;
+      for (const auto& [upper, lower] : sink.collided) Charge::collide(g, upper, lower);
     }
   }
 
   Law law_;
-  mutable std::vector<ThreadBuffers> buffers_;
+  mutable std::vector<ThreadSink> sinks_;
 };
 
 template <class Law, class Charge>

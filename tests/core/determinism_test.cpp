@@ -38,5 +38,21 @@ TEST(Determinism, OtherSeedDiffers) {
   EXPECT_NE(a.back(), b.back());
 }
 
+TEST(Determinism, FixedThreadCountSameBits) {
+  // Two threads sum forces in another order than one, but always in the same order.
+  Scene s = test::load_scene("bed-288.json");
+  s.run.threads = 2;
+  const auto a = frames_of(s);
+  EXPECT_EQ(a, frames_of(s));
+  s.run.threads = 1;
+  const auto serial = frames_of(s);
+  ASSERT_EQ(a.size(), serial.size());
+  // The same run to begin with: last-bit differences have not yet grown at the first frame.
+  const auto first = nlohmann::json::parse(a.front()),
+             first_serial = nlohmann::json::parse(serial.front());
+  EXPECT_NEAR(first["bed_height"].get<double>(), first_serial["bed_height"].get<double>(), 1e-9);
+  EXPECT_EQ(first["grains"], first_serial["grains"]);
+}
+
 }  // namespace
 }  // namespace grainstorm

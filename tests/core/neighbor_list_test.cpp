@@ -97,14 +97,14 @@ TEST(NeighborList, StaleOnlyWhenTwoDisplacementsExceedTheSkin) {
   NeighborList nl(8.0, 8.0, true, 0.3, 1.2);
   ThreadTeam team(1);
   nl.rebuild(g, team);
-  EXPECT_FALSE(nl.stale(g));
+  EXPECT_FALSE(nl.stale(g, team));
   // No pair can close by more than the sum of the two largest displacements.
   g.x[7] += 0.29;
-  EXPECT_FALSE(nl.stale(g));
+  EXPECT_FALSE(nl.stale(g, team));
   g.y[8] += 0.009;
-  EXPECT_FALSE(nl.stale(g));
+  EXPECT_FALSE(nl.stale(g, team));
   g.y[8] += 0.002;
-  EXPECT_TRUE(nl.stale(g));
+  EXPECT_TRUE(nl.stale(g, team));
 }
 
 TEST(NeighborList, WrapsPositionsIntoTheBox) {

@@ -9,7 +9,9 @@ class GravityEffect final : public Effect {
 
   void add_forces(World& w) override {
     GrainState& s = w.grains;
-    for (std::int64_t i = 0; i < s.active; ++i) s.fz[i] -= s.mass[i] * g_;
+    w.team.parallel_for(s.active, [&](int, std::int64_t begin, std::int64_t end) {
+      for (std::int64_t i = begin; i < end; ++i) s.fz[i] -= s.mass[i] * g_;
+    });
   }
 
   double potential_energy(const World& w) const override {
