@@ -11,4 +11,6 @@ add_executable(grainstorm
   interrupt.cpp
   run_files.cpp
   sweep_command.cpp)
+# Asio's fences: see server/CMakeLists.txt.
+target_compile_options(grainstorm PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-tsan>)
 target_link_libraries(grainstorm PRIVATE Boost::headers grainstorm_protocol grainstorm_analysis CLI11::CLI11 grainstorm_warnings)

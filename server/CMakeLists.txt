@@ -27,6 +27,10 @@ target_link_libraries(grainstorm_server
          Threads::Threads
   PRIVATE grainstorm_warnings)
 
+# GCC 12 warns (-Wtsan) that ThreadSanitizer does not model the atomic_thread_fence in Asio's
+# fenced blocks; those sit beside the scheduler's mutexes, which it does model.
+target_compile_options(grainstorm_server PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-tsan>)
+
 add_executable(grainstormd main.cpp)
 target_link_libraries(grainstormd PRIVATE grainstorm_server grainstorm_warnings)
 install(TARGETS grainstormd RUNTIME DESTINATION bin)
