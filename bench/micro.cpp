@@ -1,0 +1,108 @@
+// Google Benchmark micro-benchmarks of the core's three hot pieces, on a fluidized paper-like bed
+// (spring-dashpot, vibrating floor, 828 grains or the size given by the benchmark argument):
+// the pair loop, a neighbour-list rebuild, and one whole step. items/s = particle-steps/s.
+#include <benchmark/benchmark.h>
+
+#include <numbers>
+
+#include "effect.hpp"
+#include "initial_state.hpp"
+#include "pair_forces.hpp"
+#include "world.hpp"
+
+namespace grainstorm {
+namespace {
+
+Scene bed(std::int64_t n) {
+  Scene s;
+  const double edge = 8.0 * std::sqrt(static_cast<double>(n) / 828.0);
+  s.box.x = s.box.y = std::max(8.0, edge);
+  s.box.lid = 60.0;
+  s.grains.count = n;
+  s.contact = {ContactModel::spring_dashpot, 0.94, 2000.0};
+  s.effects.gravity = Gravity{};
+  s.effects.vibrating_floor = VibratingFloor{0.5, 2.7 / std::numbers::pi};
+  s.run.skin = 0.2;
+  s.run.warmup_steps = 0;
+  return s;
+}
+
+// A world advanced far enough that the lattice has collapsed into a driven bed.
+struct Fluidized {
+  explicit Fluidized(std::int64_t n) : scene(bed(n)), world(scene, derive(scene)) {
+    place_initial_grains(world);
+    effects = compose_effects(scene, world);
+    pairs = make_pair_forces(scene, false);
+    for (int s = 0; s < 3000; ++s) step();
+  }
+  void forces() {
+    GrainState& g = world.grains;
+    if (world.rebuild_needed || world.neighbors.stale(g, world.team)) {
+      world.neighbors.rebuild(g, world.team);
+      world.rebuild_needed = false;
+      for (auto& e : effects) e.effect->after_rebuild(world);
+    }
+    std::fill(g.fx.begin(), g.fx.end(), 0.0);
+    std::fill(g.fy.begin(), g.fy.end(), 0.0);
+    std::fill(g.fz.begin(), g.fz.end(), 0.0);
+    pairs->compute(world);
+    for (auto& e : effects) e.effect->add_forces(world);
+  }
+  void step() {
+    GrainState& g = world.grains;
+    const double dt = world.dt;
+    for (std::int64_t i = 0; i < g.active; ++i) {
+      g.vx[i] += 0.5 * dt * g.fx[i] * g.inv_mass[i];
+      g.vy[i] += 0.5 * dt * g.fy[i] * g.inv_mass[i];
+      g.vz[i] += 0.5 * dt * g.fz[i] * g.inv_mass[i];
+      g.x[i] += dt * g.vx[i];
+      g.y[i] += dt * g.vy[i];
+      g.z[i] += dt * g.vz[i];
+    }
+    world.time = static_cast<double>(++world.step) * dt;
+    forces();
+    for (std::int64_t i = 0; i < g.active; ++i) {
+      g.vx[i] += 0.5 * dt * g.fx[i] * g.inv_mass[i];
+      g.vy[i] += 0.5 * dt * g.fy[i] * g.inv_mass[i];
+      g.vz[i] += 0.5 * dt * g.fz[i] * g.inv_mass[i];
+    }
+  }
+  Scene scene;
+  World world;
+  std::vector<ComposedEffect> effects;
+  std::unique_ptr<PairForces> pairs;
+};
+
+void BM_PairLoop(benchmark::State& state) {
+  Fluidized f(state.range(0));
+  for (auto _ : state) {
+    f.pairs->compute(f.world);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["pairs"] = static_cast<double>(f.world.neighbors.pairs());
+}
+
+void BM_NeighborRebuild(benchmark::State& state) {
+  Fluidized f(state.range(0));
+  for (auto _ : state) {
+    f.world.neighbors.rebuild(f.world.grains, f.world.team);
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+void BM_Step(benchmark::State& state) {
+  Fluidized f(state.range(0));
+  for (auto _ : state) f.step();
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+BENCHMARK(BM_PairLoop)->Arg(828)->Arg(13248);
+BENCHMARK(BM_NeighborRebuild)->Arg(828)->Arg(13248);
+BENCHMARK(BM_Step)->Arg(828)->Arg(13248);
+
+}  // namespace
+}  // namespace grainstorm
+
+BENCHMARK_MAIN();
