@@ -23,6 +23,7 @@ const std::vector<std::string>& metric_names() {
                                               "removal_rate",
                                               "floor_rate",
                                               "bed_height",
+                                              "effective_layers",
                                               "bed_top",
                                               "charged_height_excess",
                                               "charge_height_corr",
@@ -43,7 +44,7 @@ RunProbe::RunProbe(const Simulation& sim)
 
 void RunProbe::on_frame(const Frame& frame) {
   series_.push_back({frame.time, frame.charge ? frame.charge->mean_abs : 0.0, frame.levitated,
-                     frame.removed.value_or(0), frame.bed_height});
+                     frame.removed.value_or(0), frame.bed_height, frame.waiting});
   if (frame.step > warmup_ && has_previous_ && frame.time > previous_.time) {
     // Rates per grain and unit time, one sample per frame interval.
     const double per =
@@ -164,10 +165,17 @@ RunResult RunProbe::result(const Summary& summary) const {
   add("removal_rate", batch_mean(removal_rate_));
   add("floor_rate", batch_mean(floor_rate_));
   std::vector<double> bed_height;
+  std::vector<double> layers_in_box;
   const double warmup_time = static_cast<double>(warmup_) * sim_.dt();
-  for (const SeriesSample& s : series_)
-    if (s.time > warmup_time) bed_height.push_back(s.bed_height);
+  // Removed grains wait while the floor is covered, so a deep bed holds fewer than N grains.
+  const double per_layer = kGrainsPerMonolayer8x8 * area / 64.0;
+  for (const SeriesSample& s : series_) {
+    if (s.time <= warmup_time) continue;
+    bed_height.push_back(s.bed_height);
+    layers_in_box.push_back(static_cast<double>(r.grains - s.waiting) / per_layer);
+  }
   add("bed_height", batch_mean(bed_height));
+  add("effective_layers", batch_mean(layers_in_box));
   add("bed_top", batch_mean(bed_top_));
   if (!height_excess_.empty()) {
     add("charged_height_excess", batch_mean(height_excess_));

@@ -156,10 +156,10 @@ nlohmann::json fits_json(const std::vector<DepthFit>& fits) {
 
 void write_series_csv(std::ostream& out, const RunResult& r) {
   precise(out);
-  out << "time,mean_abs_charge,levitated,removed,bed_height\n";
+  out << "time,mean_abs_charge,levitated,removed,bed_height,waiting\n";
   for (const SeriesSample& s : r.series)
     out << s.time << ',' << s.mean_abs_charge << ',' << s.levitated << ',' << s.removed << ','
-        << s.bed_height << '\n';
+        << s.bed_height << ',' << s.waiting << '\n';
 }
 
 }  // namespace grainstorm::analysis

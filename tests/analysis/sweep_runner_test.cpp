@@ -77,6 +77,9 @@ TEST(SweepRunner, RunsCsvHasOneColumnPerHeaderName) {
   std::getline(in, row);
   EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(row.begin(), row.end(), ','));
   EXPECT_FALSE(r.series.empty());
+  // Grains waiting to re-enter are not in the bed: its effective depth is at most the nominal one.
+  EXPECT_LE(r.metric("effective_layers")->mean, derive(plan.runs[0].scene).layers + 1e-12);
+  EXPECT_GT(r.metric("effective_layers")->mean, 0.0);
 }
 
 TEST(SweepRunner, AStopRequestEndsTheSweepEarly) {

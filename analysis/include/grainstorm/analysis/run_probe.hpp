@@ -31,6 +31,7 @@ struct SeriesSample {
   std::int64_t levitated = 0;
   std::int64_t removed = 0;
   double bed_height = 0.0;
+  std::int64_t waiting = 0;  // removed grains that found no free spot on the floor yet
 };
 
 struct RunResult {

@@ -19,7 +19,7 @@ void write_points_csv(std::ostream& out, const std::vector<PointResult>& points)
 nlohmann::json points_json(const std::vector<PointResult>& points);
 nlohmann::json fits_json(const std::vector<DepthFit>& fits);
 
-// time, mean_abs_charge, levitated, removed, bed_height per frame.
+// time, mean_abs_charge, levitated, removed, bed_height, waiting per frame.
 void write_series_csv(std::ostream& out, const RunResult& result);
 
 }  // namespace grainstorm::analysis
