@@ -1,0 +1,86 @@
+"""Shared loading and styling for the reproduction figures (inputs: `grainstorm sweep` outputs)."""
+import json
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only; no display needed
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+RANDOM_LOOSE = 0.55
+RANDOM_CLOSE = 0.64
+
+
+def load_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def points(sweep_dir):
+    return load_json(os.path.join(sweep_dir, "points.json"))
+
+
+def fits(sweep_dir):
+    return load_json(os.path.join(sweep_dir, "fits.json"))
+
+
+def metric(point, name):
+    m = point["metrics"].get(name)
+    return (m["mean"], m["stderr"]) if m else (np.nan, np.nan)
+
+
+def group_key(at):
+    return (at["levitation_charge"], at["rule"], at["box"], at["sides"])
+
+
+def by_group(pts):
+    """Points grouped by everything but L, each group sorted by L."""
+    groups = {}
+    for p in pts:
+        groups.setdefault(group_key(p["at"]), []).append(p)
+    for g in groups.values():
+        g.sort(key=lambda p: p["at"]["layers"])
+    return groups
+
+
+def series(pts, name):
+    layers = np.array([p["at"]["layers"] for p in pts])
+    mean, se = np.array([metric(p, name) for p in pts]).T
+    return layers, mean, se
+
+
+def find_fit(all_fits, key, name, fit_eps=True, shift=0.0):
+    for f in all_fits:
+        g = f["group"]
+        if (
+            (g["levitation_charge"], g["rule"], g["box"], g["sides"]) == key
+            and f["metric"] == name
+            and f["fit_eps"] == fit_eps
+            and f["shift"] == shift
+        ):
+            return f
+    return None
+
+
+def eq3(fit, layers):
+    a, b, e = fit["alpha"]["value"], fit["beta"]["value"], fit["eps"]["value"]
+    x = np.asarray(layers, dtype=float) - fit["shift"]
+    u = np.power(e, 2 * np.clip(x, 0, None)) - b
+    return np.where((x > 0) & (u > 0), a * np.power(np.clip(x, 0, None), 1.5) * np.sqrt(np.clip(u, 0, None)), 0.0)
+
+
+def fit_label(fit):
+    def pm(k):
+        return f"{fit[k]['value']:.3g}±{fit[k]['stderr']:.2g}"
+
+    eps = pm("eps") if fit["fit_eps"] else f"{fit['eps']['value']:g} (held)"
+    return f"Eq. 3: ε={eps}, β={pm('beta')}, χ²/dof={fit['chi2_per_dof']:.2g}"
+
+
+def save(fig, out_dir, name):
+    os.makedirs(out_dir, exist_ok=True)
+    path = os.path.join(out_dir, name)
+    fig.savefig(path, dpi=130, bbox_inches="tight")
+    plt.close(fig)
+    print("wrote", path)
