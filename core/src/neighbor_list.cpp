@@ -6,10 +6,14 @@
 namespace grainstorm {
 
 namespace {
-// Half stencil: (dx, dy, dz) with dz > 0, or dz == 0 and dy > 0, or dz == dy == 0 and dx > 0.
-constexpr int kForward[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0}, {-1, -1, 1},
-                                 {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
-                                 {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
+// Half stencil as rows of cells along x: (dy, dz) and the x offsets of that row. Together with
+// the own cell they cover (dx, dy, dz) with dz > 0, or dz == 0 and dy > 0, or dz == dy == 0 and
+// dx > 0: each neighbouring pair of cells once.
+struct Row {
+  int dy, dz, dx_lo, dx_hi;
+};
+constexpr Row kForwardRows[5] = {
+    {0, 0, 1, 1}, {1, 0, -1, 1}, {-1, 1, -1, 1}, {0, 1, -1, 1}, {1, 1, -1, 1}};
 }  // namespace
 
 NeighborList::NeighborList(double lx, double ly, bool periodic, double skin, double max_diameter)
@@ -142,27 +146,39 @@ double NeighborList::carried_history(std::int64_t i, std::int64_t j) const {
   return 0.0;
 }
 
-int NeighborList::stencil(std::int64_t cell, std::array<Stencil, 13>& out) const {
+// Consecutive cells of one row are consecutive slots, so each row is scanned as one or two
+// slot ranges (two where the row crosses the periodic seam, whose part holds shifted images).
+int NeighborList::stencil(std::int64_t cell, std::array<Stencil, kMaxStencils>& out) const {
   const int cx = static_cast<int>(cell % ncx_);
   const int cy = static_cast<int>((cell / ncx_) % ncy_);
   const int cz = static_cast<int>(cell / (std::int64_t{ncx_} * ncy_));
   int count = 0;
-  for (const auto& d : kForward) {
-    int x = cx + d[0], y = cy + d[1];
-    const int z = cz + d[2];
+  for (const Row& row : kForwardRows) {
+    int y = cy + row.dy, sy = 0;
+    const int z = cz + row.dz;
     if (z >= ncz_) continue;
-    int sx = 0, sy = 0;
-    if (periodic_) {
-      // A neighbour cell across the seam holds images shifted by one box length.
-      if (x < 0) x += ncx_, sx = -1;
-      if (x >= ncx_) x -= ncx_, sx = 1;
-      if (y < 0) y += ncy_, sy = -1;
-      if (y >= ncy_) y -= ncy_, sy = 1;
-    } else if (x < 0 || x >= ncx_ || y < 0 || y >= ncy_) {
-      continue;
+    if (y < 0 || y >= ncy_) {
+      if (!periodic_) continue;
+      sy = y < 0 ? -1 : 1;
+      y -= sy * ncy_;
     }
-    out[count++] = {(std::int64_t{z} * ncy_ + y) * ncx_ + x,
-                    static_cast<std::uint8_t>((sx + 1) * 3 + (sy + 1))};
+    const std::int64_t row_start = (std::int64_t{z} * ncy_ + y) * ncx_;
+    const int row_first = count;
+    for (int dx = row.dx_lo; dx <= row.dx_hi; ++dx) {
+      int x = cx + dx, sx = 0;
+      if (x < 0 || x >= ncx_) {
+        if (!periodic_) continue;
+        sx = x < 0 ? -1 : 1;
+        x -= sx * ncx_;
+      }
+      const auto image = static_cast<std::uint8_t>((sx + 1) * 3 + (sy + 1));
+      Stencil& last = out[count - 1];
+      if (count > row_first && last.image == image && last.last_cell + 1 == row_start + x) {
+        ++last.last_cell;
+      } else {
+        out[count++] = {row_start + x, row_start + x, image};
+      }
+    }
   }
   return count;
 }
@@ -210,7 +226,7 @@ void NeighborList::find_pairs(const GrainState& g, std::int64_t begin, std::int6
     const int stencils = stencil_count_[cell];
     std::int64_t candidates = cell_start_[cell + 1] - i;
     for (int s = 0; s < stencils; ++s) {
-      candidates += cell_start_[near[s].cell + 1] - cell_start_[near[s].cell];
+      candidates += cell_start_[near[s].last_cell + 1] - cell_start_[near[s].first_cell];
     }
     if (part.neighbor.size() < at + static_cast<std::size_t>(candidates)) {
       part.neighbor.resize(2 * (at + static_cast<std::size_t>(candidates)));
@@ -219,7 +235,7 @@ void NeighborList::find_pairs(const GrainState& g, std::int64_t begin, std::int6
     const std::size_t first = at;
     scan(i, i + 1, cell_start_[cell + 1], 4);
     for (int s = 0; s < stencils; ++s) {
-      scan(i, cell_start_[near[s].cell], cell_start_[near[s].cell + 1], near[s].image);
+      scan(i, cell_start_[near[s].first_cell], cell_start_[near[s].last_cell + 1], near[s].image);
     }
     part.count[i - begin] = static_cast<std::int64_t>(at - first);
   }

@@ -1,8 +1,9 @@
 // Verlet list built from a cell list: every pair closer than r_i + r_j + skin, each once (half
 // list, CSR by owner slot). At each rebuild the grains are reordered into cell order, so a cell's
 // grains are a contiguous range of slots (memory locality for the build and the force loop), and
-// pairs are found with a half stencil: the own cell plus 13 forward neighbours, each with its
-// periodic image known from the wrap, so no pair is tested twice and no rounding is needed.
+// pairs are found with a half stencil: the own cell plus 13 forward neighbours (scanned as rows of
+// contiguous slots), each with its periodic image known from the wrap, so no pair is tested twice
+// and no rounding is needed.
 // Periodic in x and y when asked: positions are wrapped only at a rebuild and each pair keeps its
 // image, so between rebuilds a pair straddling the seam is the same pair with the same history.
 #pragma once
@@ -47,11 +48,12 @@ class NeighborList {
     std::uint32_t slot;
     double history;
   };
-  struct Stencil {  // a forward neighbour cell of some cell, with the image of its grains
-    std::int64_t cell;
+  struct Stencil {  // forward neighbour cells first..last of one row, and their grains' image
+    std::int64_t first_cell, last_cell;
     std::uint8_t image;
   };
-  struct Part {  // what one thread found for its range of owners
+  static constexpr int kMaxStencils = 9;  // 5 rows, 4 of them possibly split at a seam
+  struct Part {                           // what one thread found for its range of owners
     std::vector<std::uint32_t> neighbor;
     std::vector<std::uint8_t> image;
     std::vector<double> history;
@@ -61,7 +63,7 @@ class NeighborList {
   void wrap(GrainState& g) const;
   void sort_into_cells(GrainState& g);
   void collect_touching();
-  int stencil(std::int64_t cell, std::array<Stencil, 13>& out) const;
+  int stencil(std::int64_t cell, std::array<Stencil, kMaxStencils>& out) const;
   void tabulate_stencils();
   void index_touching(const GrainState& g);
   double carried_history(std::int64_t i, std::int64_t j) const;
@@ -86,7 +88,7 @@ class NeighborList {
   std::vector<Partner> partners_;
   std::vector<Part> parts_;
   // Every cell's forward neighbours, recomputed only when the grid's shape changes.
-  std::vector<std::array<Stencil, 13>> stencils_;
+  std::vector<std::array<Stencil, kMaxStencils>> stencils_;
   std::vector<std::uint8_t> stencil_count_;
   std::array<int, 3> tabulated_shape_{0, 0, 0};
 };
