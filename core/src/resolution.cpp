@@ -13,8 +13,11 @@ namespace {
 
 // Fine enough that its own error (~ 1 / n^2) is far below any target we accept.
 constexpr double kConverged = 4000.0;
-// Where in a step the contact starts changes the error; the choice takes the worst of these.
-constexpr double kPhases[] = {0.0625, 0.1875, 0.3125, 0.4375, 0.5625, 0.6875, 0.8125, 0.9375};
+// Where in a step the contact starts changes the error; the choice takes the worst of 16 phases
+// and keeps a margin for the phases in between (at 5 steps per contact a step is a fifth of the
+// contact, and the error moves by several per cent between neighbouring phases).
+constexpr int kPhases = 16;
+constexpr double kMargin = 0.8;
 
 Scene impact_scene(const Contact& contact, double diameter, double steps_per_contact) {
   Scene s;
@@ -65,8 +68,10 @@ ImpactProbe binary_impact(const Contact& contact, double diameter, double steps_
   for (std::int64_t k = 0; k < steps; ++k) {
     sim.advance(1);
     const Snapshot snap = sim.snapshot();
-    const double overlap = diameter - std::abs(snap.pos[1][0] - snap.pos[0][0]);
-    const double speed = snap.vel[1][0] - snap.vel[0][0];  // > 0: separating
+    // Slots may swap at a neighbour rebuild: measure along the current separation.
+    const double separation = snap.pos[1][0] - snap.pos[0][0];
+    const double overlap = diameter - std::abs(separation);
+    const double speed = std::copysign(1.0, separation) * (snap.vel[1][0] - snap.vel[0][0]);
     probe.max_overlap = std::max(probe.max_overlap, overlap);
     touched = touched || overlap > 0.0;
     // Over once no force acts on separating grains (a latched overlap may remain for a while).
@@ -88,18 +93,19 @@ ResolutionChoice choose_resolution(const Contact& contact, double target) {
   for (const double n : ladder()) {
     if (n <= n_min) continue;
     ResolutionChoice c{target, n, 0.0, 0.0};
-    for (const double phase : kPhases) {
-      const ImpactProbe p = binary_impact(contact, 1.0, n, phase);
-      c.restitution_error = std::max(c.restitution_error, relative(p.restitution, exact.restitution));
+    for (int k = 0; k < kPhases; ++k) {
+      const ImpactProbe p = binary_impact(contact, 1.0, n, static_cast<double>(k) / kPhases);
+      c.restitution_error =
+          std::max(c.restitution_error, relative(p.restitution, exact.restitution));
       c.overlap_error = std::max(c.overlap_error, relative(p.max_overlap, exact.max_overlap));
     }
-    if (std::max(c.restitution_error, c.overlap_error) <= target) return c;
+    if (std::max(c.restitution_error, c.overlap_error) <= kMargin * target) return c;
     best = c;
   }
   throw std::domain_error("no steps_per_contact up to " + std::to_string(kMaxStepsPerContact) +
-                          " reaches a relative error of " + std::to_string(target) +
-                          " (reached " +
-                          std::to_string(std::max(best.restitution_error, best.overlap_error)) + ")");
+                          " reaches a relative error of " + std::to_string(target) + " (reached " +
+                          std::to_string(std::max(best.restitution_error, best.overlap_error)) +
+                          ")");
 }
 
 }  // namespace grainstorm

@@ -7,8 +7,8 @@ namespace grainstorm {
 namespace {
 std::string message(SimulationFailure::Kind kind, std::int64_t step, std::int64_t grain,
                     const std::string& detail) {
-  std::string text = "simulation failed (" + std::string(to_string(kind)) + ") at step " +
-                     std::to_string(step);
+  std::string text =
+      "simulation failed (" + std::string(to_string(kind)) + ") at step " + std::to_string(step);
   if (grain >= 0) text += ", grain " + std::to_string(grain);
   return text + ": " + detail;
 }

@@ -133,9 +133,9 @@ void StabilityGuard::fail_overlap(const World& w) const {
                             " d (half the smallest diameter): contact stiffness too low for "
                             "the impact speeds, or grains placed inside each other";
   if (worst.overlap <= overlap_bound_) {
-    throw SimulationFailure(SimulationFailure::Kind::overlap, w.step, -1,
-                            "an overlap of " + fmt(w.max_overlap) + " d since the last frame" +
-                                bound);
+    throw SimulationFailure(
+        SimulationFailure::Kind::overlap, w.step, -1,
+        "an overlap of " + fmt(w.max_overlap) + " d since the last frame" + bound);
   }
   const std::string with =
       worst.b >= 0 ? "grain " + std::to_string(g.id[worst.b]) : std::string("the floor or lid");

@@ -44,8 +44,8 @@ void check_timestep(const Scene& s, const Derived& d, std::vector<SceneProblem>&
   if (s.run.dt) {
     out.push_back({"/run/dt", "timestep " + fmt(d.dt) + why});
   } else {
-    out.push_back({"/run/steps_per_contact", "must be > " + fmt(n_min) + ": timestep " +
-                                                 fmt(d.dt) + why});
+    out.push_back(
+        {"/run/steps_per_contact", "must be > " + fmt(n_min) + ": timestep " + fmt(d.dt) + why});
   }
 }
 

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 #include <utility>
 
 #include "enum_names.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
+#include "grainstorm/resolution.hpp"
 #include "json_reader.hpp"
 
 namespace grainstorm::protocol {
@@ -168,8 +170,11 @@ struct RunRead {
 
 RunRead parse_run(const Value& v) {
   const ObjectReader o =
-      v.object({"steps", "time", "dt", "steps_per_contact", "warmup_steps", "skin", "threads"});
+      v.object({"steps", "time", "dt", "steps_per_contact", "accuracy", "warmup_steps", "skin",
+                "threads"});
   exclusive(o, "steps", "time");
+  exclusive(o, "dt", "accuracy");
+  exclusive(o, "steps_per_contact", "accuracy");
   RunRead r;
   read(o, "steps", [&](const Value& x) { r.run.steps = at_least(x, 1); });
   read(o, "time", [&](const Value& x) {
@@ -178,10 +183,24 @@ RunRead parse_run(const Value& v) {
   });
   read(o, "dt", [&](const Value& x) { r.run.dt = positive(x); });
   read(o, "steps_per_contact", [&](const Value& x) { r.run.steps_per_contact = positive(x); });
+  read(o, "accuracy", [&](const Value& x) {
+    r.run.accuracy = positive(x);
+    if (!(*r.run.accuracy < 1.0)) x.fail("must be < 1");
+  });
   read(o, "warmup_steps", [&](const Value& x) { r.run.warmup_steps = at_least(x, 0); });
   read(o, "skin", [&](const Value& x) { r.run.skin = non_negative(x); });
   read(o, "threads", [&](const Value& x) { r.run.threads = static_cast<int>(at_least(x, 1)); });
   return r;
+}
+
+// run.accuracy: the resolution that meets the target, chosen once the contact law is known.
+void choose_steps_per_contact(Scene& scene) {
+  try {
+    scene.run.steps_per_contact =
+        choose_resolution(scene.contact, *scene.run.accuracy).steps_per_contact;
+  } catch (const std::domain_error& e) {
+    throw ValidationError("/run/accuracy", e.what());
+  }
 }
 
 // ceil(time / dt), forgiving the last-bit rounding of the division (time 1, dt 0.01: 100 steps).
@@ -248,6 +267,7 @@ Scene parse_scene(const nlohmann::json& doc) {
   read(o, "run", [&](const Value& x) { run = parse_run(x); });
   scene.run = run.run;
   read(o, "output", [&](const Value& x) { scene.output = parse_output(x); });
+  if (scene.run.accuracy) choose_steps_per_contact(scene);
   if (run.time) scene.run.steps = steps_for_time(*run.time, scene);
   throw_first_problem(scene);
   return scene;

@@ -28,9 +28,10 @@ struct ResolutionChoice {
   double overlap_error = 0.0;      // relative error of the peak overlap, likewise
 };
 
-// Picks steps_per_contact for `target` from the ladder 4, 5, 6, 8, 10, 12, 16, 20, ... (about
-// 2^(1/4) apart) up to kMaxStepsPerContact, above the stability limit. Throws std::domain_error
-// when no ladder value meets the target.
+// Picks steps_per_contact for `target`: the first value of the ladder 4, 5, 6, 7, 8, 10, 11, 13,
+// 16, 19, ... (2^(1/4) apart, rounded) up to kMaxStepsPerContact, above the stability limit, whose
+// worst error over 16 contact phases is within 0.8 of the target (phases in between can be a
+// little worse). Throws std::domain_error when no ladder value meets the target.
 ResolutionChoice choose_resolution(const Contact& contact, double target);
 inline constexpr double kMaxStepsPerContact = 1000.0;
 

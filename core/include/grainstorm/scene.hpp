@@ -74,6 +74,9 @@ struct Run {
   std::int64_t steps = 200000;  // always set after parsing (from steps or time)
   double steps_per_contact = 20.0;
   std::optional<double> dt;  // overrides steps_per_contact
+  // A relative error target for the contact integration instead of a resolution: the protocol
+  // reader then sets steps_per_contact by choose_resolution (grainstorm/resolution.hpp).
+  std::optional<double> accuracy;
   std::int64_t warmup_steps = 0;
   double skin = 0.3;  // Verlet skin, in d
   // Threads for the force loop and neighbour build. Results are deterministic for a fixed count;
