@@ -4,7 +4,9 @@
 #include <cstdint>
 
 #include "enum_names.hpp"
+#include "grainstorm/cost_model.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
+#include "grainstorm/resolution.hpp"
 
 namespace grainstorm::protocol {
 
@@ -63,10 +65,15 @@ json effects_json(const Effects& e) {
 
 json run_json(const Run& run) {
   json j{{"steps", run.steps},
-         {"steps_per_contact", run.steps_per_contact},
          {"warmup_steps", run.warmup_steps},
          {"skin", run.skin},
          {"threads", run.threads}};
+  // An accuracy target stands for the resolution it chooses (derived.resolution says which).
+  if (run.accuracy) {
+    j["accuracy"] = *run.accuracy;
+  } else {
+    j["steps_per_contact"] = run.steps_per_contact;
+  }
   if (run.dt) j["dt"] = *run.dt;
   return j;
 }
@@ -81,16 +88,28 @@ json output_json(const Output& out) {
   return j;
 }
 
+// What run.accuracy chose, and the errors it predicts for the contact integration.
+json resolution_json(const Scene& scene) {
+  const ResolutionChoice c = choose_resolution(scene.contact, *scene.run.accuracy);
+  return {{"target", c.target},
+          {"steps_per_contact", c.steps_per_contact},
+          {"restitution_error", c.restitution_error},
+          {"overlap_error", c.overlap_error}};
+}
+
 json derived_json(const Scene& scene) {
   const Derived d = derive(scene);
-  // A wall-clock cost estimate (from measured particle-steps per second) belongs here once the
-  // benchmarks exist; particle_steps is the exact work it would scale.
-  return {{"dt", d.dt},
-          {"contact_duration", d.contact_duration},
-          {"layers", d.layers},
-          {"max_diameter", d.max_diameter},
-          {"steps", scene.run.steps},
-          {"particle_steps", scene.grains.count * scene.run.steps}};
+  const CostEstimate cost = estimate_cost(scene);
+  json j{{"dt", d.dt},
+         {"contact_duration", d.contact_duration},
+         {"layers", d.layers},
+         {"max_diameter", d.max_diameter},
+         {"steps", scene.run.steps},
+         {"particle_steps", scene.grains.count * scene.run.steps},
+         {"estimated_wall_seconds", cost.wall_seconds},
+         {"estimated_particle_steps_per_second", cost.particle_steps_per_second}};
+  if (scene.run.accuracy) j["resolution"] = resolution_json(scene);
+  return j;
 }
 
 }  // namespace
