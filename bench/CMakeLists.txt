@@ -16,7 +16,3 @@ find_package(benchmark REQUIRED)
 add_executable(micro micro.cpp)
 target_include_directories(micro PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(micro PRIVATE grainstorm_core benchmark::benchmark grainstorm_warnings)
-
-# Checks the cost model's estimates against real runs of 100 to 10^5 grains.
-add_executable(cost_check cost_check.cpp)
-target_link_libraries(cost_check PRIVATE grainstorm_core grainstorm_warnings)
