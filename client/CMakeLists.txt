@@ -5,6 +5,8 @@ add_executable(grainstorm
   main.cpp
   run_command.cpp
   validate_command.cpp
+  accuracy_command.cpp
+  accuracy_study.cpp
   scene_file.cpp
   human_output.cpp
   progress_bar.cpp

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   client::add_run_command(app);
   client::add_validate_command(app);
+  client::add_accuracy_command(app);
   client::add_sweep_command(app);
   client::add_remote_commands(app);
   try {
