@@ -63,9 +63,17 @@ void run(const RunOptions& opts) {
   const Scene scene = load_scene(opts.scene_file);
   std::optional<RunFiles> files;
   if (!opts.out_dir.empty()) files.emplace(opts.out_dir);
-  Simulation simulation(scene);
   RunObserver observer(opts, scene, files ? &*files : nullptr);
-  const Summary summary = simulation.run(observer);
+  Summary summary;
+  try {
+    Simulation simulation(scene);
+    summary = simulation.run(observer);
+  } catch (const SimulationFailure& e) {
+    // The frames so far are on stdout and in --out; a failed run has no summary.
+    observer.finish();
+    std::cerr << "error: " << e.what() << '\n';
+    exit_with(kExitFailure);
+  }
   observer.finish();
   if (files) files->write_summary(summary, scene);
   report(opts, summary, scene);

@@ -14,3 +14,10 @@ add_executable(numerics_tests guard_test.cpp resolution_test.cpp cost_model_test
 target_link_libraries(numerics_tests PRIVATE grainstorm_protocol GTest::gtest_main
                                              grainstorm_warnings)
 gtest_discover_tests(numerics_tests PROPERTIES LABELS unit)
+
+add_executable(hardcase_cli_tests cli_failure_test.cpp ${PROJECT_SOURCE_DIR}/tests/cli/cli_process.cpp)
+target_include_directories(hardcase_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+target_compile_definitions(hardcase_cli_tests PRIVATE GRAINSTORM_CLI="$<TARGET_FILE:grainstorm>")
+target_link_libraries(hardcase_cli_tests PRIVATE GTest::gtest_main grainstorm_warnings)
+add_dependencies(hardcase_cli_tests grainstorm)
+gtest_discover_tests(hardcase_cli_tests PROPERTIES LABELS unit)
