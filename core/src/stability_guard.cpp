@@ -31,9 +31,12 @@ double highest_centre(const GrainState& g) {
   return z;
 }
 
+// The contact with the largest overlap relative to its own bound (half the smaller diameter).
 struct WorstOverlap {
   double overlap = 0.0;
+  double bound = 1.0;
   std::int64_t a = -1, b = -1;  // slots; b < 0: a wall
+  double ratio() const { return overlap / bound; }
 };
 
 // Grain pairs, over the current neighbour list (only on the failure path).
@@ -48,8 +51,9 @@ WorstOverlap worst_pair(const World& w) {
       const double dx = g.x[j] + nl.image_dx_[nl.image_[k]] - g.x[i];
       const double dy = g.y[j] + nl.image_dy_[nl.image_[k]] - g.y[i];
       const double dz = g.z[j] - g.z[i];
-      const double delta = g.radius[i] + g.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-      if (delta > worst.overlap) worst = {delta, i, j};
+      const WorstOverlap c{g.radius[i] + g.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz),
+                           std::min(g.radius[i], g.radius[j]), i, j};
+      if (c.ratio() > worst.ratio()) worst = c;
     }
   }
   return worst;
@@ -68,14 +72,16 @@ WorstOverlap worst_wall(const World& w) {
   for (std::int64_t i = 0; i < g.active; ++i) {
     double delta = g.radius[i] - (g.z[i] - floor);
     if (s.box.lid) delta = std::max(delta, g.radius[i] - (*s.box.lid - g.z[i]));
-    if (delta > worst.overlap) worst = {delta, i, -1};
+    const WorstOverlap c{delta, g.radius[i], i, -1};
+    if (c.ratio() > worst.ratio()) worst = c;
   }
   return worst;
 }
 
 }  // namespace
 
-StabilityGuard::StabilityGuard(const World& w) : overlap_bound_(0.5 * smallest_diameter(w)) {
+StabilityGuard::StabilityGuard(const World& w)
+    : overlap_bound_(0.5 * smallest_diameter(w)), largest_bound_(0.5 * w.derived.max_diameter) {
   const Scene& s = w.scene;
   const double d = w.derived.max_diameter;
   const double floor = s.effects.vibrating_floor ? s.effects.vibrating_floor->amplitude : 0.0;
@@ -92,7 +98,7 @@ StabilityGuard::StabilityGuard(const World& w) : overlap_bound_(0.5 * smallest_d
 
 void StabilityGuard::check(const World& w) const {
   for (std::int64_t i = 0; i < w.grains.active; ++i) check_grain(w, i);
-  if (w.max_overlap > overlap_bound_) fail_overlap(w);
+  if (w.max_overlap > overlap_bound_) check_overlap(w);
 }
 
 void StabilityGuard::check_grain(const World& w, std::int64_t i) const {
@@ -124,23 +130,28 @@ void StabilityGuard::check_grain(const World& w, std::int64_t i) const {
   }
 }
 
-void StabilityGuard::fail_overlap(const World& w) const {
+void StabilityGuard::check_overlap(const World& w) const {
   const GrainState& g = w.grains;
   const WorstOverlap pair = worst_pair(w);
   const WorstOverlap wall = worst_wall(w);
-  const WorstOverlap& worst = pair.overlap >= wall.overlap ? pair : wall;
-  const std::string bound = " exceeds the bound " + fmt(overlap_bound_) +
-                            " d (half the smallest diameter): contact stiffness too low for "
-                            "the impact speeds, or grains placed inside each other";
-  if (worst.overlap <= overlap_bound_) {
-    throw SimulationFailure(
-        SimulationFailure::Kind::overlap, w.step, -1,
-        "an overlap of " + fmt(w.max_overlap) + " d since the last frame" + bound);
+  const WorstOverlap& worst = pair.ratio() >= wall.ratio() ? pair : wall;
+  const std::string why =
+      " (half the smaller diameter): contact stiffness too low for the impact speeds, or grains "
+      "placed inside each other";
+  if (worst.ratio() > 1.0) {
+    const std::string with =
+        worst.b >= 0 ? "grain " + std::to_string(g.id[worst.b]) : std::string("the floor or lid");
+    throw SimulationFailure(SimulationFailure::Kind::overlap, w.step, g.id[worst.a],
+                            "overlap " + fmt(worst.overlap) + " d with " + with +
+                                " exceeds the bound " + fmt(worst.bound) + " d" + why);
   }
-  const std::string with =
-      worst.b >= 0 ? "grain " + std::to_string(g.id[worst.b]) : std::string("the floor or lid");
-  throw SimulationFailure(SimulationFailure::Kind::overlap, w.step, g.id[worst.a],
-                          "overlap " + fmt(worst.overlap) + " d with " + with + bound);
+  // Gone by now, but beyond what any pair may reach: no grain to name.
+  if (w.max_overlap > largest_bound_) {
+    throw SimulationFailure(SimulationFailure::Kind::overlap, w.step, -1,
+                            "an overlap of " + fmt(w.max_overlap) +
+                                " d since the last frame exceeds every bound, " +
+                                fmt(largest_bound_) + " d" + why);
+  }
 }
 
 }  // namespace grainstorm

@@ -3,12 +3,14 @@
 // steps and at every frame, and one comparison against the largest overlap the pair and wall
 // loops already track; the search for the offending pair runs only once that bound is crossed.
 //
-// The overlap bound is half the smallest diameter that can occur. The contact laws are models of
-// small overlaps (a driven paper bed reaches 8 % d at the softest default); at half a diameter two
-// of the smallest grains have each centre on the other's surface, halfway to the centres crossing,
-// where the normal flips and the grains tunnel through each other. A pair's smaller diameter is
-// never below the scene's smallest, so this is never laxer than a per-pair bound, at no per-pair
-// cost.
+// The overlap bound is half the smaller diameter of the pair (of the grain, against a wall). The
+// contact laws are models of small overlaps (a driven paper bed reaches 8 % d at the default
+// stiffness); at half a diameter two equal grains have each centre on the other's surface, halfway
+// to the centres crossing, where the normal flips and the grains tunnel through each other. The
+// cheap test is the largest overlap since the last frame (tracked by the pair and wall loops)
+// against half the smallest diameter that can occur; only above it are the current contacts
+// searched for one beyond its own bound. An overlap already gone by then fails the run only if it
+// exceeded half the largest diameter (no pair may reach that), and names no grain.
 #pragma once
 
 #include <cstdint>
@@ -32,9 +34,10 @@ class StabilityGuard {
 
  private:
   void check_grain(const World& w, std::int64_t i) const;
-  [[noreturn]] void fail_overlap(const World& w) const;
+  void check_overlap(const World& w) const;
 
-  double overlap_bound_;
+  double overlap_bound_;  // half the smallest diameter: below it no contact needs a look
+  double largest_bound_;  // half the largest diameter: beyond it some pair is surely too deep
   double z_low_, z_high_;
   double x_low_, x_high_, y_low_, y_high_;
 };
