@@ -21,3 +21,9 @@ target_compile_definitions(hardcase_cli_tests PRIVATE GRAINSTORM_CLI="$<TARGET_F
 target_link_libraries(hardcase_cli_tests PRIVATE GTest::gtest_main grainstorm_warnings)
 add_dependencies(hardcase_cli_tests grainstorm)
 gtest_discover_tests(hardcase_cli_tests PROPERTIES LABELS unit)
+
+# Random valid scenes, a bounded number per test run; a failing seed is printed with its replay.
+add_executable(random_scenes_test random_scenes_test.cpp)
+target_link_libraries(random_scenes_test PRIVATE grainstorm_protocol grainstorm_warnings)
+add_test(NAME random_valid_scenes COMMAND random_scenes_test --count 40 --first-seed 1)
+set_tests_properties(random_valid_scenes PROPERTIES LABELS unit)
