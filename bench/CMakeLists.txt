@@ -16,3 +16,8 @@ find_package(benchmark REQUIRED)
 add_executable(micro micro.cpp)
 target_include_directories(micro PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(micro PRIVATE grainstorm_core benchmark::benchmark grainstorm_warnings)
+
+# A million-step soak of a paper bed with every guard on (a benchmark, not a test).
+add_executable(soak soak.cpp)
+target_link_libraries(soak PRIVATE grainstorm_protocol grainstorm_warnings)
+target_compile_definitions(soak PRIVATE GRAINSTORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
