@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "grainstorm/protocol/scene_json.hpp"
 
@@ -19,6 +20,7 @@ double relative(double value, double reference) {
 struct LawCase {
   ContactModel model;
   double restitution;
+  const char* name;
 };
 
 class ChosenResolution : public testing::TestWithParam<LawCase> {};
@@ -42,10 +44,12 @@ TEST_P(ChosenResolution, MeetsTheTargetAgainstTheFinestReference) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Laws, ChosenResolution,
-                         testing::Values(LawCase{ContactModel::walton_braun, 0.94},
-                                         LawCase{ContactModel::walton_braun, 0.5},
-                                         LawCase{ContactModel::spring_dashpot, 0.94}));
+INSTANTIATE_TEST_SUITE_P(
+    Laws, ChosenResolution,
+    testing::Values(LawCase{ContactModel::walton_braun, 0.94, "WaltonBraun094"},
+                    LawCase{ContactModel::walton_braun, 0.5, "WaltonBraun050"},
+                    LawCase{ContactModel::spring_dashpot, 0.94, "SpringDashpot094"}),
+    [](const testing::TestParamInfo<LawCase>& param) { return std::string(param.param.name); });
 
 TEST(ChooseResolution, TighterTargetsNeedMoreSteps) {
   const Contact c;
