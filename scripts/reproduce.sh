@@ -30,12 +30,12 @@ done
 paper_layers=4.645,8.71,13.355
 reference_qstar=50
 if [ "$full" = 1 ]; then
-  steps=1000000; warmup=200000; seeds=5; paper_steps=2000000
+  steps=1000000; warmup=200000; seeds=5; paper_steps=2000000; long_steps=10000000
   layers=1:20:1
   qstars=5,10,20,30,50,100,200,300,1000,10000
   erase_qstars=10,50,10000
 else
-  steps=100000; warmup=20000; seeds=2; paper_steps=300000
+  steps=100000; warmup=20000; seeds=2; paper_steps=300000; long_steps=1500000
   layers=1,2,3,4,6,8,10,12,14,17,20
   qstars=10,50,100,300,10000
   erase_qstars=50
@@ -64,39 +64,42 @@ timing="$out/timing.txt"
   echo "build $(( $(date +%s) - start )) s"
 } >"$timing"
 
-# sweep NAME BASE_SCENE [grainstorm sweep options...]
+# sweep NAME BASE_SCENE SEEDS [grainstorm sweep options...]
 sweep() {
-  local name="$1" scene="$2"
-  shift 2
+  local name="$1" scene="$2" n="$3"
+  shift 3
   local t0
   t0=$(date +%s)
   echo "== sweep $name"
   rm -rf "${out:?}/$name"
-  "$gs" sweep "$scene" --out "$out/$name" --seeds "$seeds" --jobs "$jobs" "$@"
+  "$gs" sweep "$scene" --out "$out/$name" --seeds "$n" --jobs "$jobs" "$@"
   echo "sweep $name $(( $(date +%s) - t0 )) s" >>"$timing"
 }
 
-# C1, C2 and Fig. 2a: the paper's three beds, longer, with time series and final snapshots.
-sweep paper scenes/bed-540.json --layers "$paper_layers" --steps "$paper_steps" \
+# C2 and Fig. 2a: the paper's three beds, longer, with time series and final snapshots.
+sweep paper scenes/bed-540.json "$seeds" --layers "$paper_layers" --steps "$paper_steps" \
   --warmup "$warmup" --snapshots --series
+# C1: one long run per bed, with removal (Q* = 50) and practically without it (Q* = 10000).
+sweep long scenes/bed-540.json 1 --layers "$paper_layers" --qstar 50,10000 --steps "$long_steps" \
+  --warmup "$warmup" --every 5000 --series
 # C3-C6, Fig. 2b, 2c, 4: mean |Q|, profiles and levitation against L over a range of Q*.
-sweep qmap scenes/bed-540.json --layers "$layers" --qstar "$qstars" --rule share \
+sweep qmap scenes/bed-540.json "$seeds" --layers "$layers" --qstar "$qstars" --rule share \
   --steps "$steps" --warmup "$warmup"
-sweep erase scenes/bed-540.json --layers "$layers" --qstar "$erase_qstars" --rule erase \
+sweep erase scenes/bed-540.json "$seeds" --layers "$layers" --qstar "$erase_qstars" --rule erase \
   --steps "$steps" --warmup "$warmup"
 # C7 and C8 at the paper's depths.
-sweep boxes scenes/bed-540.json --layers "$paper_layers" --box 8,11,13 \
+sweep boxes scenes/bed-540.json "$seeds" --layers "$paper_layers" --box 8,11,13 \
   --steps "$steps" --warmup "$warmup"
-sweep walls scenes/bed-540.json --layers "$paper_layers" --sides periodic,walls \
+sweep walls scenes/bed-540.json "$seeds" --layers "$paper_layers" --sides periodic,walls \
   --steps "$steps" --warmup "$warmup"
 
 echo "== figures and claims"
 plots=scripts/plots
 /usr/bin/python3 "$plots/fig2a_snapshots.py" "$out/paper" "$figures"
 /usr/bin/python3 "$plots/fig2b_charge.py" "$out/qmap" "$figures" "$out/erase"
-/usr/bin/python3 "$plots/fig2c_profiles.py" "$out/qmap" "$figures" "$reference_qstar"
+for q in "$reference_qstar" 300; do /usr/bin/python3 "$plots/fig2c_profiles.py" "$out/qmap" "$figures" "$q"; done
 /usr/bin/python3 "$plots/fig4_levitation.py" "$out/qmap" "$figures"
-/usr/bin/python3 "$plots/fig_plateau.py" "$out/paper" "$figures"
+/usr/bin/python3 "$plots/fig_plateau.py" "$out/long" "$figures"
 /usr/bin/python3 "$plots/fig_charge_height.py" "$out/paper" "$figures"
 /usr/bin/python3 "$plots/fig_boxes.py" "$out/boxes" "$out/walls" "$figures"
 /usr/bin/python3 "$plots/claims.py" "$out" "$figures"

@@ -16,21 +16,23 @@ def pm(m, s, digits=3):
     return f"{m:.{digits}g} ± {s:.2g}"
 
 
-def c1(paper, qmap):
+def c1(long_runs, qmap):
     rows, ok = [], True
-    for p in sorted(points(paper), key=lambda p: p["at"]["layers"]):
+    for p in sorted(points(long_runs), key=lambda p: (p["at"]["levitation_charge"], p["at"]["layers"])):
         d, ds = metric(p, "plateau_drift")
         q, qs = metric(p, "mean_abs_charge")
         flat = abs(d) < max(3 * ds, 0.05 * q)
         ok &= flat
-        rows.append(f"L={p['at']['layers']:.1f}: |Q| {pm(q, qs)}, second-half minus first-half "
+        rows.append(f"Q*={p['at']['levitation_charge']:g}, L={p['at']['layers']:.1f}, "
+                    f"{p['metrics']['plateau_drift']['samples']} frames after warm-up: |Q| {pm(q, qs)}, "
+                    "second-half minus first-half "
                     f"{pm(d, ds)} ({100 * d / q:+.1f} %)")
     # The shorter depth-sweep runs: how far from a plateau each Q* still is.
     for key, pts in sorted(by_group(points(qmap)).items()):
         rel = [(metric(p, "plateau_drift")[0] / metric(p, "mean_abs_charge")[0], p["at"]["layers"])
                for p in pts]
         worst = max(rel, key=lambda r: abs(r[0]))
-        rows.append(f"depth sweep Q*={key[0]:g} {key[1]}: largest drift {100 * worst[0]:+.1f} % "
+        rows.append(f"(shorter depth-sweep runs) Q*={key[0]:g} {key[1]}: largest drift {100 * worst[0]:+.1f} % "
                     f"of |Q| (at L={worst[1]:g})")
     return ok, rows
 
@@ -44,6 +46,13 @@ def c2(paper):
         rows.append(f"L={p['at']['layers']:.1f}: most charged tenth sits {pm(e, es)} d above the "
                     f"mean height; corr(z, |Q|) = {pm(r, rs, 2)}")
     return ok, rows
+
+
+def peak_text(fit):
+    top = max(fit["layers"])
+    if not fit["peak"] or fit["peak"] > top:
+        return f"none within L <= {top:g}"
+    return f"{fit['peak']:.2f} ± {fit['peak_stderr']:.2g}"
 
 
 def peak_of(pts, name):
@@ -64,7 +73,7 @@ def c3(qmap):
         fit7 = find_fit(all_fits, key, "mean_abs_charge", fit_eps=False)
         fit_txt = ""
         if fit:
-            pk = f"{fit['peak']:.2f} ± {fit['peak_stderr']:.2g}" if fit["peak"] else "none"
+            pk = peak_text(fit)
             fit_txt = (f"; Eq. 3 fit: ε = {pm(fit['eps']['value'], fit['eps']['stderr'])}, "
                        f"β = {pm(fit['beta']['value'], fit['beta']['stderr'])}, "
                        f"α = {pm(fit['alpha']['value'], fit['alpha']['stderr'])}, "
@@ -126,7 +135,7 @@ def c6(qmap):
         fit_txt = ""
         if fit:
             fit_txt = (f"; Eq. 3 shifted by 3 layers: χ²/dof = {fit['chi2_per_dof']:.3g}, "
-                       f"peak L = {fit['peak'] if fit['peak'] else float('nan'):.2f}")
+                       f"peak L = {peak_text(fit)}")
         shift = ll[0] - lq[0]
         ok_any |= ll[3] and 1.5 <= shift <= 4.5 and fit is not None and fit["chi2_per_dof"] < 3
         rows.append(f"Q*={key[0]:g} {key[1]}: levitated max {pm(ll[1], ll[2])} at L = {ll[0]:g} "
@@ -137,7 +146,7 @@ def c6(qmap):
 
 def compare(sweep, label_of, reference, names):
     """z-scores of each variant against the reference at every L."""
-    rows, worst = [], 0.0
+    rows, failed = [], set()
     pts = points(sweep)
     for layers in sorted({p["at"]["layers"] for p in pts}):
         at_l = [p for p in pts if p["at"]["layers"] == layers]
@@ -154,10 +163,13 @@ def compare(sweep, label_of, reference, names):
                     b, sb = b * 64 / p["at"]["box"] ** 2, sb * 64 / p["at"]["box"] ** 2
                 zs = (b - a) / max(np.hypot(sa, sb), 1e-12)
                 rel = (b - a) / a if a else np.nan
-                worst = max(worst, abs(zs) if abs(rel) > 0.05 else 0.0)
+                if abs(rel) > 0.05 and abs(zs) > 3:
+                    failed.add(name)
                 parts.append(f"{name} {pm(b, sb)} vs {pm(a, sa)} ({100 * rel:+.1f} %, z = {zs:+.1f})")
             rows.append(f"L={layers:g}, {label_of(p)} vs {reference}: " + "; ".join(parts))
-    return worst < 3.0, rows
+    rows.append("disagreeing (> 5 % and > 3 sigma): " + (", ".join(sorted(failed)) or "none"))
+    ok = True if not failed else (False if "mean_abs_charge" in failed else "partial")
+    return ok, rows
 
 
 NAMES = [("mean_abs_charge", False), ("levitated", True), ("phi_max", False), ("bed_top", False)]
@@ -171,7 +183,7 @@ def main():
     study, out = sys.argv[1], sys.argv[2]
     sub = lambda name: os.path.join(study, name)  # noqa: E731
     results = {
-        "C1 steady plateau": c1(sub("paper"), sub("qmap")),
+        "C1 steady plateau": c1(sub("long"), sub("qmap")),
         "C2 most charged near the top": c2(sub("paper")),
         "C3 mean |Q| peaks at intermediate L": c3(sub("qmap")),
         "C4 bed extends to ~13-14 d for any L": c4(sub("qmap")),

@@ -70,14 +70,6 @@ def eq3(fit, layers):
     return np.where((x > 0) & (u > 0), a * np.power(np.clip(x, 0, None), 1.5) * np.sqrt(np.clip(u, 0, None)), 0.0)
 
 
-def fit_label(fit):
-    def pm(k):
-        return f"{fit[k]['value']:.3g}±{fit[k]['stderr']:.2g}"
-
-    eps = pm("eps") if fit["fit_eps"] else f"{fit['eps']['value']:g} (held)"
-    return f"Eq. 3: ε={eps}, β={pm('beta')}, χ²/dof={fit['chi2_per_dof']:.2g}"
-
-
 def save(fig, out_dir, name):
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, name)

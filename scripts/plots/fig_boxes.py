@@ -35,7 +35,7 @@ def main():
             ax.set_xlabel("bed depth L (layers)")
             ax.set_ylabel(ylabel)
             ax.legend(fontsize=8)
-        row[0].set_title(title)
+        row[1].set_title(title)
     save(fig, out, "fig_c7_c8_boxes_walls.png")
 
 

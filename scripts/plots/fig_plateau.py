@@ -1,4 +1,4 @@
-"""C1: mean |Q| per grain against time for the paper beds (first seed), warm-up marked.
+"""C1: mean |Q| per grain against time for the paper beds (first seed, each Q*), warm-up marked.
 
 usage: fig_plateau.py SWEEP_DIR OUT_DIR
 """
@@ -20,7 +20,8 @@ def main():
     for path in sorted(glob.glob(os.path.join(sweep, "series", "*-s1.csv"))):
         d = np.genfromtxt(path, delimiter=",", names=True)
         layers = float(re.search(r"-L([0-9.]+)-", path).group(1))
-        ax.plot(d["time"], d["mean_abs_charge"], lw=1, label=f"L={layers:.1f}")
+        qstar = float(re.search(r"-Q([0-9.e+]+)-", path).group(1))
+        ax.plot(d["time"], d["mean_abs_charge"], lw=1, label=f"L={layers:.1f}, Q*={qstar:g}")
         dt_warm = d["time"][-1] * base["run"]["warmup_steps"] / base["run"]["steps"]
     if dt_warm:
         ax.axvline(dt_warm, color="k", lw=0.8, ls="--", label="end of warm-up")
