@@ -24,7 +24,8 @@ def c1(long_runs, qmap):
         flat = abs(d) < max(3 * ds, 0.05 * q)
         ok &= flat
         rows.append(f"Q*={p['at']['levitation_charge']:g}, L={p['at']['layers']:.1f}, "
-                    f"{p['metrics']['plateau_drift']['samples']} frames after warm-up: |Q| {pm(q, qs)}, "
+                    f"{p['metrics'].get('plateau_drift', {}).get('samples', 0)} frames after warm-up: "
+                    f"|Q| {pm(q, qs)}, "
                     "second-half minus first-half "
                     f"{pm(d, ds)} ({100 * d / q:+.1f} %)")
     # The shorter depth-sweep runs: how far from a plateau each Q* still is.

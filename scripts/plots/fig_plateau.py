@@ -18,7 +18,7 @@ def main():
     dt_warm = None
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for path in sorted(glob.glob(os.path.join(sweep, "series", "*-s1.csv"))):
-        d = np.genfromtxt(path, delimiter=",", names=True)
+        d = np.atleast_1d(np.genfromtxt(path, delimiter=",", names=True))
         layers = float(re.search(r"-L([0-9.]+)-", path).group(1))
         qstar = float(re.search(r"-Q([0-9.e+]+)-", path).group(1))
         ax.plot(d["time"], d["mean_abs_charge"], lw=1, label=f"L={layers:.1f}, Q*={qstar:g}")
