@@ -43,6 +43,7 @@ nlohmann::json to_json(const SettingResult& r) {
           {"dt", r.dt},
           {"steps", r.steps},
           {"wall_seconds", r.wall_seconds},
+          {"cpu_seconds", r.cpu_seconds},
           {"particle_steps_per_second", r.particle_steps_per_second},
           {"observables", values},
           {"failures", r.failures}};
@@ -64,12 +65,12 @@ std::string noise_cell(const Comparison& c) {
 }
 
 void print_tables(const std::vector<SettingResult>& rows) {
-  std::printf("%-17s %6s %8s %10s %8s %9s %11s\n", "ladder", "n_c", "K", "dt", "steps", "wall/run",
-              "part-st/s");
+  std::printf("%-17s %6s %8s %10s %8s %9s %9s %11s\n", "ladder", "n_c", "K", "dt", "steps",
+              "wall/run", "cpu/run", "part-st/s");
   for (const auto& r : rows) {
-    std::printf("%-17s %6g %8g %10.4g %8lld %8.2fs %11.3g%s\n", r.ladder.c_str(),
+    std::printf("%-17s %6g %8g %10.4g %8lld %8.2fs %8.2fs %11.3g%s\n", r.ladder.c_str(),
                 r.steps_per_contact, r.stiffness, r.dt, static_cast<long long>(r.steps),
-                r.wall_seconds, r.particle_steps_per_second,
+                r.wall_seconds, r.cpu_seconds, r.particle_steps_per_second,
                 r.failures.empty() ? "" : "  (some runs failed)");
   }
   std::printf(

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -33,6 +34,7 @@ struct Setting {
 struct RunOutcome {
   std::array<double, kObservableCount> values{};
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;
   double particle_steps_per_second = 0.0;
   std::string failure;
 };
@@ -102,13 +104,21 @@ Stat restitution_of(const Scene& s) {
   return stat_of(values);
 }
 
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 RunOutcome run_once(const Scene& s) {
   RunOutcome out;
   out.values.fill(kNaN);
   try {
     Simulation sim(s);
     OverlapMeter overlap(s.run.warmup_steps);
+    const double cpu_start = thread_cpu_seconds();
     const Summary sum = sim.run(overlap);
+    out.cpu_seconds = thread_cpu_seconds() - cpu_start;
     out.wall_seconds = sum.wall_seconds;
     out.particle_steps_per_second = sum.particle_steps_per_second;
     out.values[kMaxOverlap] = overlap.mean();
@@ -177,19 +187,21 @@ SettingResult summarize(const Scene& scene, const Setting& st,
   r.dt = derive(s).dt;
   r.steps = s.run.steps;
   std::array<std::vector<double>, kObservableCount> samples;
-  std::vector<double> walls, rates;
+  std::vector<double> walls, cpus, rates;
   for (const RunOutcome& run : runs) {
     if (!run.failure.empty()) {
       r.failures.push_back(run.failure);
       continue;
     }
     walls.push_back(run.wall_seconds);
+    cpus.push_back(run.cpu_seconds);
     rates.push_back(run.particle_steps_per_second);
     for (int o = 0; o < kObservableCount; ++o) {
       if (!std::isnan(run.values[o])) samples[o].push_back(run.values[o]);
     }
   }
   r.wall_seconds = stat_of(walls).mean;
+  r.cpu_seconds = stat_of(cpus).mean;
   r.particle_steps_per_second = stat_of(rates).mean;
   for (int o = 0; o < kObservableCount; ++o) r.values[o] = stat_of(samples[o]);
   if (r.failures.size() < runs.size()) r.values[kRestitution] = restitution_of(s);

@@ -53,6 +53,7 @@ struct SettingResult {
   double dt = 0.0;
   std::int64_t steps = 0;
   double wall_seconds = 0.0;  // mean per run
+  double cpu_seconds = 0.0;   // mean per run: the run's own thread, whatever else loads the host
   double particle_steps_per_second = 0.0;
   std::array<Stat, kObservableCount> values{};
   std::array<Comparison, kObservableCount> errors{};  // against the finest of the ladder
