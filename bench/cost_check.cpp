@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,7 @@ struct Row {
   std::int64_t grains = 0;
   std::int64_t steps = 0;
   double measured = 0.0;
+  double cpu = 0.0;  // process CPU time: what the run cost whatever else loads the host
   double estimated = 0.0;
 };
 
@@ -86,11 +88,13 @@ Row measure(Scene s, double seconds) {
   s.run.steps = std::clamp<std::int64_t>(
       static_cast<std::int64_t>(seconds * rate / static_cast<double>(s.grains.count)), 10000,
       200000);
-  Row row{s.name, s.grains.count, s.run.steps, 0.0, estimate_cost(s).wall_seconds};
+  Row row{s.name, s.grains.count, s.run.steps, 0.0, 0.0, estimate_cost(s).wall_seconds};
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   Simulation sim(s);
   Quiet quiet;
   sim.run(quiet);
+  row.cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   row.measured = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return row;
 }
@@ -110,18 +114,18 @@ int main(int argc, char** argv) {
   scenes.push_back(gas(1000));
   scenes.push_back(splash(1000));
   scenes.push_back(dashpot(540));
-  std::printf("%-10s %8s %8s %10s %10s %7s\n", "scene", "grains", "steps", "measured", "estimate",
-              "ratio");
-  double lo = HUGE_VAL, hi = 0.0;
+  std::printf("%-10s %8s %8s %9s %9s %9s %7s %7s\n", "scene", "grains", "steps", "wall", "cpu",
+              "estimate", "wall/es", "cpu/es");
+  double lo = HUGE_VAL, hi = 0.0, cpu_lo = HUGE_VAL, cpu_hi = 0.0;
   for (const Scene& s : scenes) {
     const Row r = measure(s, seconds);
-    const double ratio = r.measured / r.estimated;
-    lo = std::min(lo, ratio);
-    hi = std::max(hi, ratio);
-    std::printf("%-10s %8lld %8lld %9.3fs %9.3fs %7.3f  (%.3g particle-steps/s)\n", r.name.c_str(),
+    const double ratio = r.measured / r.estimated, cpu_ratio = r.cpu / r.estimated;
+    lo = std::min(lo, ratio), hi = std::max(hi, ratio);
+    cpu_lo = std::min(cpu_lo, cpu_ratio), cpu_hi = std::max(cpu_hi, cpu_ratio);
+    std::printf("%-10s %8lld %8lld %8.2fs %8.2fs %8.2fs %7.3f %7.3f\n", r.name.c_str(),
                 static_cast<long long>(r.grains), static_cast<long long>(r.steps), r.measured,
-                r.estimated, ratio,
-                static_cast<double>(r.grains) * static_cast<double>(r.steps) / r.measured);
+                r.cpu, r.estimated, ratio, cpu_ratio);
   }
-  std::printf("measured / estimated: %.3f .. %.3f\n", lo, hi);
+  std::printf("measured / estimated: wall %.3f .. %.3f, cpu %.3f .. %.3f\n", lo, hi, cpu_lo,
+              cpu_hi);
 }
