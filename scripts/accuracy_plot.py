@@ -28,14 +28,15 @@ def table(studies):
     lines = []
     for study in studies:
         lines.append(f"### {study['scene']} ({study['grains']} grains, {study['seeds']} seeds)\n")
-        lines.append("| ladder | n_c | K1 | dt | steps | wall s/run | particle-steps/s | "
+        lines.append("| ladder | n_c | K1 | dt | steps | wall s/run | cpu s/run | particle-steps/s | "
                      + " | ".join(f"{o} %" for o in OBSERVABLES) + " |")
-        lines.append("|" + "---|" * (7 + len(OBSERVABLES)))
+        lines.append("|" + "---|" * (8 + len(OBSERVABLES)))
         for s in study["settings"]:
             obs = s["observables"]
             lines.append(
                 f"| {s['ladder']} | {s['steps_per_contact']:g} | {s['stiffness']:g} | "
                 f"{s['dt']:.3g} | {s['steps']} | {s['wall_seconds']:.2f} | "
+                f"{s.get('cpu_seconds', float('nan')):.2f} | "
                 f"{s['particle_steps_per_second']:.3g} | "
                 + " | ".join(cell(obs[o]) for o in OBSERVABLES) + " |")
             for f in s["failures"]:
@@ -61,7 +62,9 @@ def plot(studies, path):
                     if o["relative_error"] is None or o["relative_error"] == 0:
                         continue
                     y = 100 * abs(o["relative_error"])
-                    ax.errorbar(s["wall_seconds"], y, yerr=100 * (o["relative_noise"] or 0),
+                    err = 100 * (o["relative_noise"] or 0)
+                    # a log axis cannot show a bar below zero: clip it just above
+                    ax.errorbar(s["wall_seconds"], y, yerr=[[min(err, 0.9 * y)], [err]],
                                 marker=marker, color=color, capsize=2,
                                 mfc=color if o["significant"] else "none", ls="none")
                     label = s["steps_per_contact"] if ladder == "steps_per_contact" else s["stiffness"]
