@@ -9,22 +9,22 @@ namespace grainstorm {
 
 namespace {
 
-// Nanoseconds per particle-step of a 1000-grain scene on the reference machine (one thread on
+// CPU nanoseconds per particle-step of a 1000-grain scene on the reference machine (one thread on
 // the project's shared 2-core build host), fitted to bench/cost_check; rerun it and refit after
 // changing the hot paths. Cost grows with contacts per grain: a gas has few, a splash-floor bed
-// more the deeper it is (its bottom packs), a bed on a plain floor settles dense.
-constexpr double kGasNs = 18.0;
-constexpr double kSplashBedNs = 25.0;
-constexpr double kSplashBedNsPerLayer = 2.0;
-constexpr double kWallBedNs = 67.0;
-constexpr double kDashpotFactor = 1.1;     // spring-dashpot against Walton-Braun
-constexpr double kUnchargedFactor = 0.9;   // no charge code in the pair loop
+// more the deeper it is (its bottom packs), a bed on a plain floor settles dense. Charging costs
+// nothing measurable on top.
+constexpr double kGasNs = 11.0;
+constexpr double kSplashBedNs = 17.5;
+constexpr double kSplashBedNsPerLayer = 0.96;
+constexpr double kWallBedNs = 49.0;
+constexpr double kDashpotFactor = 1.15;    // spring-dashpot against Walton-Braun
 constexpr double kFrameNsPerGrain = 50.0;  // measuring one grain for a frame
 constexpr double kSetupNsPerGrain = 500.0;
 
 // Relative to 1000 grains, by log10(grains): beyond ~5000 grains the state leaves the caches.
-constexpr std::array<std::pair<double, double>, 5> kSizeFactor{
-    {{2.0, 0.8}, {3.0, 1.0}, {3.5, 1.15}, {4.0, 1.7}, {5.0, 1.8}}};
+constexpr std::array<std::pair<double, double>, 6> kSizeFactor{
+    {{2.0, 0.87}, {3.0, 1.0}, {3.5, 1.11}, {4.0, 1.45}, {4.5, 1.55}, {5.0, 1.78}}};
 
 double size_factor(double grains) {
   const double x = std::log10(std::max(grains, 1.0));
@@ -45,7 +45,6 @@ double particle_step_ns(const Scene& s, double grains) {
               : s.effects.splash_floor ? kSplashBedNs + kSplashBedNsPerLayer * layers
                                        : kWallBedNs;
   if (s.contact.model == ContactModel::spring_dashpot) ns *= kDashpotFactor;
-  if (!s.effects.charging) ns *= kUnchargedFactor;
   return ns * size_factor(grains);
 }
 
