@@ -169,9 +169,8 @@ struct RunRead {
 };
 
 RunRead parse_run(const Value& v) {
-  const ObjectReader o =
-      v.object({"steps", "time", "dt", "steps_per_contact", "accuracy", "warmup_steps", "skin",
-                "threads"});
+  const ObjectReader o = v.object(
+      {"steps", "time", "dt", "steps_per_contact", "accuracy", "warmup_steps", "skin", "threads"});
   exclusive(o, "steps", "time");
   exclusive(o, "dt", "accuracy");
   exclusive(o, "steps_per_contact", "accuracy");
