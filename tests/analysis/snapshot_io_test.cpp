@@ -5,7 +5,6 @@
 
 #include <iterator>
 #include <map>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -125,16 +124,22 @@ void check_extxyz(const std::string& text, std::size_t expect_columns) {
   std::getline(in, line);
   EXPECT_EQ(std::stoul(line), 3u);
   std::getline(in, line);
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(line, m, std::regex("Lattice=\"([^\"]*)\"")));
-  std::istringstream lattice(m[1].str());
+  const std::string lattice_key = "Lattice=\"";
+  const auto lattice_at = line.find(lattice_key);
+  ASSERT_NE(lattice_at, std::string::npos) << line;
+  const auto lattice_begin = lattice_at + lattice_key.size();
+  std::istringstream lattice(
+      line.substr(lattice_begin, line.find('"', lattice_begin) - lattice_begin));
   std::vector<double> cell{std::istream_iterator<double>(lattice), {}};
   ASSERT_EQ(cell.size(), 9u);
   EXPECT_DOUBLE_EQ(cell[0], 8.0);
   EXPECT_DOUBLE_EQ(cell[8], 30.0);
-  EXPECT_TRUE(std::regex_search(line, std::regex("pbc=\"T T F\"")));
-  ASSERT_TRUE(std::regex_search(line, m, std::regex("Properties=(\\S+)")));
-  std::istringstream props(m[1].str());
+  EXPECT_NE(line.find("pbc=\"T T F\""), std::string::npos) << line;
+  const std::string props_key = "Properties=";
+  const auto props_at = line.find(props_key);
+  ASSERT_NE(props_at, std::string::npos) << line;
+  const auto props_begin = props_at + props_key.size();
+  std::istringstream props(line.substr(props_begin, line.find(' ', props_begin) - props_begin));
   std::string name, type, width;
   std::size_t columns = 0;
   bool has_pos = false;
