@@ -172,9 +172,10 @@ int NeighborList::stencil(std::int64_t cell, std::array<Stencil, kMaxStencils>& 
         x -= sx * ncx_;
       }
       const auto image = static_cast<std::uint8_t>((sx + 1) * 3 + (sy + 1));
-      Stencil& last = out[count - 1];
-      if (count > row_first && last.image == image && last.last_cell + 1 == row_start + x) {
-        ++last.last_cell;
+      const bool extends = count > row_first && out[count - 1].image == image &&
+                           out[count - 1].last_cell + 1 == row_start + x;
+      if (extends) {
+        ++out[count - 1].last_cell;
       } else {
         out[count++] = {row_start + x, row_start + x, image};
       }
