@@ -33,9 +33,9 @@ void place_explicit(World& w) {
 void place_lattice(World& w) {
   GrainState& g = w.grains;
   const Scene& s = w.scene;
-  const double pitch = kLatticeGap * w.derived.max_diameter;
-  const int nx = std::max(1, static_cast<int>(s.box.x / pitch));
-  const int ny = std::max(1, static_cast<int>(s.box.y / pitch));
+  const Lattice lattice = starting_lattice(s, w.derived);
+  const double pitch = lattice.pitch;
+  const int nx = lattice.nx, ny = lattice.ny;
   const double sx = s.box.x / nx, sy = s.box.y / ny;
   const double floor_top = s.effects.vibrating_floor ? s.effects.vibrating_floor->amplitude : 0.0;
   for (std::int64_t i = 0; i < g.size(); ++i) g.set_diameter(i, draw_diameter(w));
@@ -52,6 +52,18 @@ void place_lattice(World& w) {
 }
 
 }  // namespace
+
+Lattice starting_lattice(const Scene& s, const Derived& d) {
+  Lattice l;
+  l.pitch = kLatticeGap * d.max_diameter;
+  l.nx = std::max(1, static_cast<int>(s.box.x / l.pitch));
+  l.ny = std::max(1, static_cast<int>(s.box.y / l.pitch));
+  const std::int64_t per_layer = std::int64_t{l.nx} * l.ny;
+  const std::int64_t layers = (s.grains.count + per_layer - 1) / per_layer;
+  const double floor_top = s.effects.vibrating_floor ? s.effects.vibrating_floor->amplitude : 0.0;
+  l.top = floor_top + static_cast<double>(layers) * l.pitch;
+  return l;
+}
 
 void place_initial_grains(World& w) {
   const Scene& s = w.scene;

@@ -5,6 +5,7 @@
 
 #include "contact_law.hpp"
 #include "grainstorm/scene.hpp"
+#include "initial_state.hpp"
 #include "timestep_limit.hpp"
 
 namespace grainstorm {
@@ -59,6 +60,12 @@ void check_box(const Scene& s, const Derived& d, std::vector<SceneProblem>& out)
     out.push_back({"/box/y", "must be at least " + num(least) + " for these grains"});
   if (s.box.lid && *s.box.lid < d.max_diameter) {
     out.push_back({"/box/lid", "must be at least the largest diameter " + num(d.max_diameter)});
+  } else if (s.box.lid && s.grains.initial.empty()) {
+    const double top = starting_lattice(s, d).top;
+    if (top > *s.box.lid) {
+      out.push_back({"/box/lid", "too low for the starting lattice of these grains (it reaches " +
+                                     num(top) + ")"});
+    }
   }
 }
 

@@ -95,5 +95,17 @@ TEST(Composition, BoxTooSmallForTheMinimumImage) {
   EXPECT_EQ(problems[0].path, "/box/x");
 }
 
+TEST(Composition, LidBelowTheStartingLatticeIsRejected) {
+  Scene s = test::bare_scene();
+  s.box.x = s.box.y = 8.0;
+  s.grains.count = 200;  // 49 per layer at pitch 1.1 d: 5 layers, reaching 5.5 d
+  s.box.lid = 5.0;
+  const auto problems = check(s);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].path, "/box/lid");
+  s.box.lid = 7.0;
+  EXPECT_TRUE(check(s).empty());
+}
+
 }  // namespace
 }  // namespace grainstorm
