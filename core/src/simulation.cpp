@@ -49,16 +49,20 @@ struct Simulation::Impl {
     for (auto& e : effects) e.effect->add_forces(world);
   }
 
+  static void half_kick(GrainState& g, std::int64_t i, double half_dt) {
+    const double a = half_dt * g.inv_mass[i];
+    g.vx[i] += a * g.fx[i];
+    g.vy[i] += a * g.fy[i];
+    g.vz[i] += a * g.fz[i];
+  }
+
   // The step's first half kick and the drift in one pass; the forces are used up here, so they
   // are cleared in the same pass for the force computation that follows.
   void kick_drift(double half_dt, double dt) {
     GrainState& g = world.grains;
     world.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
       for (std::int64_t i = begin; i < end; ++i) {
-        const double a = half_dt * g.inv_mass[i];
-        g.vx[i] += a * g.fx[i];
-        g.vy[i] += a * g.fy[i];
-        g.vz[i] += a * g.fz[i];
+        half_kick(g, i, half_dt);
         g.fx[i] = g.fy[i] = g.fz[i] = 0.0;
         g.x[i] += dt * g.vx[i];
         g.y[i] += dt * g.vy[i];
@@ -70,12 +74,7 @@ struct Simulation::Impl {
   void kick(double half_dt) {
     GrainState& g = world.grains;
     world.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
-      for (std::int64_t i = begin; i < end; ++i) {
-        const double a = half_dt * g.inv_mass[i];
-        g.vx[i] += a * g.fx[i];
-        g.vy[i] += a * g.fy[i];
-        g.vz[i] += a * g.fz[i];
-      }
+      for (std::int64_t i = begin; i < end; ++i) half_kick(g, i, half_dt);
     });
   }
 
