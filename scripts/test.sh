@@ -17,6 +17,9 @@ ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --preset asan
 
 if [ -f server/CMakeLists.txt ]; then
   echo "== tsan: server tests"
-  scripts/build.sh tsan
+  # Only what the server tests run: the daemon, the client and the two test programs.
+  cmake --preset tsan >/dev/null
+  cmake --build --preset tsan -j "$jobs" --target grainstormd grainstorm server_unit_tests \
+    server_daemon_tests
   TSAN_OPTIONS=halt_on_error=1 ctest --preset tsan -j "$jobs"
 fi
