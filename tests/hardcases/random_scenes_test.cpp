@@ -76,6 +76,20 @@ json effects(Draw& d) {
   return e;
 }
 
+// Generated grains start on a lattice that must fit under a lid; where the draw left the lid too
+// low, raise it until the validator accepts it (how tall the lattice is, is the core's business).
+void raise_lid_to_fit(json& s) {
+  for (int tries = 0; tries < 20 && s["box"].contains("lid"); ++tries) {
+    try {
+      grainstorm::protocol::parse_scene(s);
+      return;
+    } catch (const grainstorm::protocol::ValidationError& e) {
+      if (e.path() != "/box/lid") return;
+      s["box"]["lid"] = s["box"]["lid"].get<double>() * 1.5;
+    }
+  }
+}
+
 json random_scene(std::uint64_t seed) {
   Draw d(seed);
   const double p = d.chance(0.2) ? 0.0 : d.uniform(0.0, 0.6);
@@ -120,6 +134,7 @@ json random_scene(std::uint64_t seed) {
                  {"histogram_bins", d.integer(1, 60)},
                  {"profile_slice", d.uniform(0.2, 3.0)},
                  {"profile_height", d.uniform(1.0, 40.0)}};
+  raise_lid_to_fit(s);
   return s;
 }
 
