@@ -73,7 +73,11 @@ TEST_F(DaemonTest, AWatcherThatNeverReadsKeepsMemoryBoundedAndOthersAreServed) {
   EXPECT_EQ(frames.rbegin()->first, kHeavyFrames - 1);
   std::cerr << "RSS baseline " << baseline << " KiB, after streaming to a stalled watcher " << after
             << " KiB; the reading client had " << reader_gaps << " gap(s)\n";
+  // ThreadSanitizer keeps shadow memory for everything the daemon touches and never returns it,
+  // so RSS measures TSan there, not the daemon: the bound is checked in the Release run.
+#if !defined(__SANITIZE_THREAD__)
   EXPECT_LT(after - baseline, 16 * 1024) << "the stalled watcher's frames were buffered";
+#endif
   EXPECT_TRUE(connect()->result("server.info").contains("queued"));
 
   // The stalled watcher, reading at last: each frame is either delivered or inside a job.gap
