@@ -88,6 +88,7 @@ struct GrainState {
       std::swap(bottom[a], bottom[b]);
     }
   }
+
  private:
   std::vector<double> scratch_real_;
   std::vector<std::uint32_t> scratch_id_;
