@@ -3,18 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
+
+#include "short_number.hpp"
 
 namespace grainstorm {
 
 namespace {
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
 
 double smallest_diameter(const World& w) {
   const GrainState& g = w.grains;

@@ -2,20 +2,11 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
 #include "grainstorm/stability.hpp"
+#include "short_number.hpp"
 
 namespace grainstorm {
-
-namespace {
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
-}  // namespace
 
 double min_steps_per_contact(const Contact& c) {
   const double e = c.restitution;
