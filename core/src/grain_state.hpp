@@ -60,11 +60,14 @@ struct GrainState {
 
   std::int64_t net_charge(std::int64_t i) const { return top[i] + bottom[i]; }
 
-  // Reorders the active slots: new slot k holds what old slot order[k] held.
+  // Reorders the active slots: new slot k holds what old slot order[k] held. Forces are cleared,
+  // not carried: grains are reordered only between the drift and the force computation, where
+  // the forces are zero anyway; moving three arrays of zeros would be wasted work.
   void permute_active(const std::vector<std::uint32_t>& order) {
-    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass}) {
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &radius, &mass, &inv_mass}) {
       permute(*v, order, scratch_real_);
     }
+    for (auto* f : {&fx, &fy, &fz}) std::fill(f->begin(), f->end(), 0.0);
     permute(id, order, scratch_id_);
     if (charged()) {
       permute(top, order, scratch_charge_);

@@ -105,13 +105,18 @@ void NeighborList::sort_into_cells(GrainState& g) {
   }
 }
 
+// Half the pairs or so touch, at random: written unconditionally and kept by advancing `at`, so
+// there is no branch to mispredict.
 void NeighborList::collect_touching() {
-  touching_.clear();
+  touching_.resize(neighbor_.size());
+  std::size_t at = 0;
   for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
     for (std::int64_t k = start_[i]; k < start_[i + 1]; ++k) {
-      if (history_[k] > 0.0) touching_.push_back({id0_[i], id0_[neighbor_[k]], history_[k]});
+      touching_[at] = {id0_[i], id0_[neighbor_[k]], history_[k]};
+      at += history_[k] > 0.0;
     }
   }
+  touching_.resize(at);
 }
 
 // Files each carried contact under both of its grains' new slots (a counting sort), so the pair

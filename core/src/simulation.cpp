@@ -20,6 +20,23 @@ std::string describe_problems(const std::vector<SceneProblem>& problems) {
   return text;
 }
 
+// The integrator's loops, one axis at a time over raw `__restrict` arrays: through the vectors
+// the compiler must assume that a store to one array changes the others, and would not vectorize.
+void kick_axis(double* __restrict v, const double* __restrict f, const double* __restrict inv_mass,
+               double half_dt, std::int64_t begin, std::int64_t end) {
+  for (std::int64_t i = begin; i < end; ++i) v[i] += half_dt * inv_mass[i] * f[i];
+}
+
+void kick_drift_axis(double* __restrict x, double* __restrict v, double* __restrict f,
+                     const double* __restrict inv_mass, double half_dt, double dt,
+                     std::int64_t begin, std::int64_t end) {
+  for (std::int64_t i = begin; i < end; ++i) {
+    v[i] += half_dt * inv_mass[i] * f[i];
+    f[i] = 0.0;
+    x[i] += dt * v[i];
+  }
+}
+
 const Scene& checked(const Scene& scene) {
   const auto problems = check(scene);
   if (!problems.empty()) throw std::invalid_argument(describe_problems(problems));
@@ -49,32 +66,25 @@ struct Simulation::Impl {
     for (auto& e : effects) e.effect->add_forces(world);
   }
 
-  static void half_kick(GrainState& g, std::int64_t i, double half_dt) {
-    const double a = half_dt * g.inv_mass[i];
-    g.vx[i] += a * g.fx[i];
-    g.vy[i] += a * g.fy[i];
-    g.vz[i] += a * g.fz[i];
-  }
-
   // The step's first half kick and the drift in one pass; the forces are used up here, so they
   // are cleared in the same pass for the force computation that follows.
   void kick_drift(double half_dt, double dt) {
     GrainState& g = world.grains;
     world.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
-      for (std::int64_t i = begin; i < end; ++i) {
-        half_kick(g, i, half_dt);
-        g.fx[i] = g.fy[i] = g.fz[i] = 0.0;
-        g.x[i] += dt * g.vx[i];
-        g.y[i] += dt * g.vy[i];
-        g.z[i] += dt * g.vz[i];
-      }
+      const double* m = g.inv_mass.data();
+      kick_drift_axis(g.x.data(), g.vx.data(), g.fx.data(), m, half_dt, dt, begin, end);
+      kick_drift_axis(g.y.data(), g.vy.data(), g.fy.data(), m, half_dt, dt, begin, end);
+      kick_drift_axis(g.z.data(), g.vz.data(), g.fz.data(), m, half_dt, dt, begin, end);
     });
   }
 
   void kick(double half_dt) {
     GrainState& g = world.grains;
     world.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
-      for (std::int64_t i = begin; i < end; ++i) half_kick(g, i, half_dt);
+      const double* m = g.inv_mass.data();
+      kick_axis(g.vx.data(), g.fx.data(), m, half_dt, begin, end);
+      kick_axis(g.vy.data(), g.fy.data(), m, half_dt, begin, end);
+      kick_axis(g.vz.data(), g.fz.data(), m, half_dt, begin, end);
     });
   }
 
