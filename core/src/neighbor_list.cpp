@@ -1,7 +1,9 @@
 #include "neighbor_list.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <cstring>
 
 namespace grainstorm {
 
@@ -107,6 +109,24 @@ void NeighborList::sort_into_cells(GrainState& g) {
 
 // Half the pairs or so touch, at random: written unconditionally and kept by advancing `at`, so
 // there is no branch to mispredict.
+// Single precision halves what the search reads and doubles the candidates per vector. Every
+// coordinate is taken relative to the grid's corner, so its rounding error is below
+// FLT_EPSILON times the grid's extent; `reach_margin_` (the skin plus ten times that) makes the
+// single-precision test pass for every pair that the double-precision one would, and at most a
+// few pairs more, which the force loop tests exactly anyway.
+void NeighborList::copy_single_precision(const GrainState& g) {
+  const std::int64_t n = g.active;
+  for (auto* v : {&xf_, &yf_, &zf_, &rf_}) v->assign(static_cast<std::size_t>(n + kLanes), 0.0f);
+  for (std::int64_t i = 0; i < n; ++i) {
+    xf_[i] = static_cast<float>(g.x[i]);
+    yf_[i] = static_cast<float>(g.y[i]);
+    zf_[i] = static_cast<float>(g.z[i] - z0_);
+    rf_[i] = static_cast<float>(g.radius[i]);
+  }
+  const double extent = std::max({lx_, ly_, wz_ * ncz_}) + cutoff_;
+  reach_margin_ = static_cast<float>(skin_ + 10.0 * FLT_EPSILON * extent);
+}
+
 void NeighborList::collect_touching() {
   touching_.resize(neighbor_.size());
   std::size_t at = 0;
@@ -142,13 +162,6 @@ void NeighborList::index_touching(const GrainState& g) {
     partners_[fill[sa]++] = {sb, t.history};
     partners_[fill[sb]++] = {sa, t.history};
   }
-}
-
-double NeighborList::carried_history(std::int64_t i, std::int64_t j) const {
-  for (std::int64_t k = partner_start_[i]; k < partner_start_[i + 1]; ++k) {
-    if (partners_[k].slot == j) return partners_[k].history;
-  }
-  return 0.0;
 }
 
 // Consecutive cells of one row are consecutive slots, so each row is scanned as one or two
@@ -202,28 +215,38 @@ void NeighborList::tabulate_stencils() {
   }
 }
 
-void NeighborList::find_pairs(const GrainState& g, std::int64_t begin, std::int64_t end,
-                              Part& part) const {
+void NeighborList::find_pairs(std::int64_t begin, std::int64_t end, Part& part) const {
   part.count.assign(static_cast<std::size_t>(end - begin), 0);
   part.neighbor.clear();
   part.image.clear();
   std::size_t at = 0;
-  const double* x = g.x.data();
-  const double* y = g.y.data();
-  const double* z = g.z.data();
-  const double* r = g.radius.data();
-  // Candidates are written unconditionally and kept by advancing `at`: no branch to mispredict.
+  const float* x = xf_.data();
+  const float* y = yf_.data();
+  const float* z = zf_.data();
+  const float* r = rf_.data();
+  // Candidates are tested kLanes at a time; every lane is written and kept by advancing `at`
+  // (no branch to mispredict), lanes past `last` never.
   const auto scan = [&](std::int64_t i, std::int64_t first, std::int64_t last, std::uint8_t image) {
-    const double xi = x[i] - image_dx_[image], yi = y[i] - image_dy_[image], zi = z[i];
-    const double ri = r[i] + skin_;
+    const Floats xi = Floats{} + (x[i] - static_cast<float>(image_dx_[image]));
+    const Floats yi = Floats{} + (y[i] - static_cast<float>(image_dy_[image]));
+    const Floats zi = Floats{} + z[i];
+    const Floats ri = Floats{} + (r[i] + reach_margin_);
     std::uint32_t* nb = part.neighbor.data();
     std::uint8_t* im = part.image.data();
-    for (std::int64_t j = first; j < last; ++j) {
-      const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
-      const double reach = ri + r[j];
-      nb[at] = static_cast<std::uint32_t>(j);
-      im[at] = image;
-      at += (dx * dx + dy * dy + dz * dz < reach * reach);
+    for (std::int64_t j = first; j < last; j += kLanes) {
+      Floats xj, yj, zj, rj;
+      std::memcpy(&xj, x + j, sizeof xj);
+      std::memcpy(&yj, y + j, sizeof yj);
+      std::memcpy(&zj, z + j, sizeof zj);
+      std::memcpy(&rj, r + j, sizeof rj);
+      const Floats dx = xj - xi, dy = yj - yi, dz = zj - zi, reach = ri + rj;
+      const Lanes in_range = kLaneIndex < static_cast<std::int32_t>(last - j);
+      const Lanes keep = (dx * dx + dy * dy + dz * dz < reach * reach) & in_range;  // -1: kept
+      for (int lane = 0; lane < kLanes; ++lane) {
+        nb[at] = static_cast<std::uint32_t>(j + lane);
+        im[at] = image;
+        at -= static_cast<std::size_t>(static_cast<std::int64_t>(keep[lane]));
+      }
     }
   };
   for (std::int64_t i = begin; i < end; ++i) {
@@ -234,8 +257,8 @@ void NeighborList::find_pairs(const GrainState& g, std::int64_t begin, std::int6
     for (int s = 0; s < stencils; ++s) {
       candidates += cell_start_[near[s].last_cell + 1] - cell_start_[near[s].first_cell];
     }
-    if (part.neighbor.size() < at + static_cast<std::size_t>(candidates)) {
-      part.neighbor.resize(2 * (at + static_cast<std::size_t>(candidates)));
+    if (part.neighbor.size() < at + static_cast<std::size_t>(candidates) + kLanes) {
+      part.neighbor.resize(2 * (at + static_cast<std::size_t>(candidates) + kLanes));
       part.image.resize(part.neighbor.size());
     }
     const std::size_t first = at;
@@ -247,16 +270,27 @@ void NeighborList::find_pairs(const GrainState& g, std::int64_t begin, std::int6
   }
   part.neighbor.resize(at);
   part.image.resize(at);
-  part.history.assign(at, 0.0);
+  carry_history(begin, end, part);
+}
+
+// Each owner's carried contacts are marked in a per-slot array, read off along its new pairs
+// and unmarked: no search, and no branch per pair.
+void NeighborList::carry_history(std::int64_t begin, std::int64_t end, Part& part) const {
+  part.history.assign(part.neighbor.size(), 0.0);
   if (partners_.empty()) return;
+  part.mark.resize(partner_start_.size() - 1, 0.0);
   std::size_t k = 0;
   for (std::int64_t i = begin; i < end; ++i) {
     const std::size_t owned_end = k + static_cast<std::size_t>(part.count[i - begin]);
-    if (partner_start_[i] == partner_start_[i + 1]) {
+    const Partner* first = partners_.data() + partner_start_[i];
+    const Partner* last = partners_.data() + partner_start_[i + 1];
+    if (first == last) {
       k = owned_end;
       continue;
     }
-    for (; k < owned_end; ++k) part.history[k] = carried_history(i, part.neighbor[k]);
+    for (const Partner* p = first; p != last; ++p) part.mark[p->slot] = p->history;
+    for (; k < owned_end; ++k) part.history[k] = part.mark[part.neighbor[k]];
+    for (const Partner* p = first; p != last; ++p) part.mark[p->slot] = 0.0;
   }
 }
 
@@ -287,11 +321,12 @@ void NeighborList::rebuild(GrainState& g, ThreadTeam& team) {
   collect_touching();
   wrap(g);
   sort_into_cells(g);
+  copy_single_precision(g);
   tabulate_stencils();
   index_touching(g);
   parts_.resize(static_cast<std::size_t>(team.size()));
   team.parallel_for(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
-    find_pairs(g, begin, end, parts_[part]);
+    find_pairs(begin, end, parts_[part]);
   });
   gather(parts_, g.active);
   x0_.assign(g.x.begin(), g.x.begin() + g.active);

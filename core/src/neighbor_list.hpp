@@ -52,23 +52,30 @@ class NeighborList {
     std::int64_t first_cell, last_cell;
     std::uint8_t image;
   };
-  static constexpr int kMaxStencils = 9;  // 5 rows, 4 of them possibly split at a seam
+  static constexpr int kMaxStencils = 9;
+  // The candidate test's vectors (GCC/Clang vector extensions: SSE on x86-64, NEON on ARM).
+  static constexpr int kLanes = 4;
+  using Floats = float __attribute__((vector_size(4 * sizeof(float))));
+  using Lanes = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
+  static constexpr Lanes kLaneIndex = {0, 1, 2, 3};  // 5 rows, 4 of them possibly split at a seam
   struct Part {                           // what one thread found for its range of owners
     std::vector<std::uint32_t> neighbor;
     std::vector<std::uint8_t> image;
     std::vector<double> history;
     std::vector<std::int64_t> count;  // pairs per owner
+    std::vector<double> mark;         // by slot: history of a contact of the owner at hand
   };
 
   void wrap(GrainState& g) const;
   void sort_into_cells(GrainState& g);
+  void copy_single_precision(const GrainState& g);
   void collect_touching();
   int stencil(std::int64_t cell, std::array<Stencil, kMaxStencils>& out) const;
   void tabulate_stencils();
   void index_touching(const GrainState& g);
-  double carried_history(std::int64_t i, std::int64_t j) const;
-  // The pairs owned by slots [begin, end).
-  void find_pairs(const GrainState& g, std::int64_t begin, std::int64_t end, Part& part) const;
+  // The pairs owned by slots [begin, end), with their carried history.
+  void find_pairs(std::int64_t begin, std::int64_t end, Part& part) const;
+  void carry_history(std::int64_t begin, std::int64_t end, Part& part) const;
   void gather(const std::vector<Part>& parts, std::int64_t active);
 
   double lx_, ly_;
@@ -80,6 +87,9 @@ class NeighborList {
   std::vector<std::int64_t> cell_start_;  // slots of cell c: [cell_start_[c], cell_start_[c+1])
   std::vector<std::uint32_t> order_;
   std::vector<std::int64_t> cell_of_;  // after sorting: the cell of each slot
+  // Single-precision copies for the pair search, padded by kLanes; z from the grid's bottom.
+  std::vector<float> xf_, yf_, zf_, rf_;
+  float reach_margin_ = 0.0f;
   std::vector<double> x0_, y0_, z0s_;  // positions at the last build
   std::vector<std::uint32_t> id0_;     // grain ids by slot at the last build
   std::vector<Touching> touching_;
