@@ -8,13 +8,13 @@
 namespace grainstorm {
 
 namespace {
-// Half stencil as rows of cells along x: (dy, dz) and the x offsets of that row. Together with
-// the own cell they cover (dx, dy, dz) with dz > 0, or dz == 0 and dy > 0, or dz == dy == 0 and
-// dx > 0: each neighbouring pair of cells once.
-struct Row {
-  int dy, dz, dx_lo, dx_hi;
+// Half stencil as columns of cells along z: (dx, dy) and the z offsets of that column. Together
+// with the own cell they cover (dx, dy, dz) with dy > 0, or dy == 0 and dx > 0, or dx == dy == 0
+// and dz > 0: each neighbouring pair of cells once.
+struct Column {
+  int dx, dy, dz_lo, dz_hi;
 };
-constexpr Row kForwardRows[5] = {
+constexpr Column kForwardColumns[5] = {
     {0, 0, 1, 1}, {1, 0, -1, 1}, {-1, 1, -1, 1}, {0, 1, -1, 1}, {1, 1, -1, 1}};
 }  // namespace
 
@@ -94,7 +94,7 @@ void NeighborList::sort_into_cells(GrainState& g) {
     const int cx = std::clamp(static_cast<int>(g.x[i] / wx_), 0, ncx_ - 1);
     const int cy = std::clamp(static_cast<int>(g.y[i] / wy_), 0, ncy_ - 1);
     const int cz = std::clamp(static_cast<int>((g.z[i] - z0_) / wz_), 0, ncz_ - 1);
-    cell_of_[i] = (cz * ncy_ + cy) * ncx_ + cx;
+    cell_of_[i] = (std::int64_t{cy} * ncx_ + cx) * ncz_ + cz;
     ++cell_start_[cell_of_[i] + 1];
   }
   for (std::int64_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -164,40 +164,29 @@ void NeighborList::index_touching(const GrainState& g) {
   }
 }
 
-// Consecutive cells of one row are consecutive slots, so each row is scanned as one or two
-// slot ranges (two where the row crosses the periodic seam, whose part holds shifted images).
+// Cells are numbered z fastest, so a column's cells are consecutive slots and each column of the
+// stencil is one slot range with one periodic image. (Columns, not rows along x, because a bed
+// is shallow and wide: the neighbours of a grain then lie within a few columns' worth of slots,
+// which keeps a large bed's force loop in cache.)
 int NeighborList::stencil(std::int64_t cell, std::array<Stencil, kMaxStencils>& out) const {
-  const int cx = static_cast<int>(cell % ncx_);
-  const int cy = static_cast<int>((cell / ncx_) % ncy_);
-  const int cz = static_cast<int>(cell / (std::int64_t{ncx_} * ncy_));
+  const int cz = static_cast<int>(cell % ncz_);
+  const int cx = static_cast<int>((cell / ncz_) % ncx_);
+  const int cy = static_cast<int>(cell / (std::int64_t{ncz_} * ncx_));
   int count = 0;
-  for (const Row& row : kForwardRows) {
-    int y = cy + row.dy, sy = 0;
-    const int z = cz + row.dz;
-    if (z >= ncz_) continue;
-    if (y < 0 || y >= ncy_) {
+  for (const Column& column : kForwardColumns) {
+    int x = cx + column.dx, y = cy + column.dy, sx = 0, sy = 0;
+    if (x < 0 || x >= ncx_ || y < 0 || y >= ncy_) {
       if (!periodic_) continue;
-      sy = y < 0 ? -1 : 1;
+      sx = x < 0 ? -1 : x >= ncx_ ? 1 : 0;
+      sy = y < 0 ? -1 : y >= ncy_ ? 1 : 0;
+      x -= sx * ncx_;
       y -= sy * ncy_;
     }
-    const std::int64_t row_start = (std::int64_t{z} * ncy_ + y) * ncx_;
-    const int row_first = count;
-    for (int dx = row.dx_lo; dx <= row.dx_hi; ++dx) {
-      int x = cx + dx, sx = 0;
-      if (x < 0 || x >= ncx_) {
-        if (!periodic_) continue;
-        sx = x < 0 ? -1 : 1;
-        x -= sx * ncx_;
-      }
-      const auto image = static_cast<std::uint8_t>((sx + 1) * 3 + (sy + 1));
-      const bool extends = count > row_first && out[count - 1].image == image &&
-                           out[count - 1].last_cell + 1 == row_start + x;
-      if (extends) {
-        ++out[count - 1].last_cell;
-      } else {
-        out[count++] = {row_start + x, row_start + x, image};
-      }
-    }
+    const int z_lo = std::max(0, cz + column.dz_lo), z_hi = std::min(ncz_ - 1, cz + column.dz_hi);
+    if (z_lo > z_hi) continue;
+    const std::int64_t column_start = (std::int64_t{y} * ncx_ + x) * ncz_;
+    out[count++] = {column_start + z_lo, column_start + z_hi,
+                    static_cast<std::uint8_t>((sx + 1) * 3 + (sy + 1))};
   }
   return count;
 }

@@ -1,9 +1,9 @@
 // Verlet list built from a cell list: every pair closer than r_i + r_j + skin, each once (half
 // list, CSR by owner slot). At each rebuild the grains are reordered into cell order, so a cell's
 // grains are a contiguous range of slots (memory locality for the build and the force loop), and
-// pairs are found with a half stencil: the own cell plus 13 forward neighbours (scanned as rows of
-// contiguous slots), each with its periodic image known from the wrap, so no pair is tested twice
-// and no rounding is needed.
+// pairs are found with a half stencil: the own cell plus 13 forward neighbours (scanned as
+// columns of contiguous slots), each with its periodic image known from the wrap, so no pair is
+// tested twice and no rounding is needed.
 // Periodic in x and y when asked: positions are wrapped only at a rebuild and each pair keeps its
 // image, so between rebuilds a pair straddling the seam is the same pair with the same history.
 #pragma once
@@ -48,11 +48,11 @@ class NeighborList {
     std::uint32_t slot;
     double history;
   };
-  struct Stencil {  // forward neighbour cells first..last of one row, and their grains' image
+  struct Stencil {  // forward neighbour cells first..last of one column, and their grains' image
     std::int64_t first_cell, last_cell;
     std::uint8_t image;
   };
-  static constexpr int kMaxStencils = 9;
+  static constexpr int kMaxStencils = 5;  // columns
   // The candidate test's vectors (GCC/Clang vector extensions: SSE on x86-64, NEON on ARM).
   static constexpr int kLanes = 4;
   using Floats = float __attribute__((vector_size(4 * sizeof(float))));

@@ -81,12 +81,17 @@ TEST(NeighborList, SortsGrainsIntoCellOrder) {
   NeighborList nl(8.0, 8.0, true, 0.3, 1.2);
   ThreadTeam team(1);
   nl.rebuild(g, team);
-  // Slots follow z-major cell order, cells 1.5 to 3 d tall here: no grain comes more than a cell
-  // height below any grain before it (random slots would, by up to 12 d).
-  double highest = g.z[0];
+  // Slots follow cell order, columns first (y slowest), cells 1.6 d wide in y here: no grain
+  // lies more than a cell width lower in y than any grain before it (random slots would, by up to
+  // 8 d), and within one column of cells z never falls by more than a cell height (<= 3 d).
+  const auto column = [&](int i) { return std::pair{int(g.x[i] / 1.6), int(g.y[i] / 1.6)}; };
+  double highest_y = g.y[0];
   for (int i = 1; i < g.active; ++i) {
-    EXPECT_GT(g.z[i], highest - 3.0) << "slot " << i;
-    highest = std::max(highest, g.z[i]);
+    EXPECT_GT(g.y[i], highest_y - 1.6) << "slot " << i;
+    highest_y = std::max(highest_y, g.y[i]);
+    if (column(i) == column(i - 1)) {
+      EXPECT_GT(g.z[i], g.z[i - 1] - 3.0) << "slot " << i;
+    }
   }
   const std::set<std::uint32_t> ids(g.id.begin(), g.id.end());
   EXPECT_EQ(ids.size(), 300u) << "a permutation: every grain once";
