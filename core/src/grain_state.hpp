@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
+
+#include "thread_team.hpp"
 
 namespace grainstorm {
 
@@ -47,35 +50,32 @@ struct GrainState {
     inv_mass[i] = 1.0 / mass[i];
   }
 
-  // `scratch` keeps its capacity between calls, so reordering every rebuild allocates nothing.
-  template <class T>
-  static void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order,
-                      std::vector<T>& scratch) {
-    scratch.resize(v.size());
-    for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
-    std::copy(v.begin() + static_cast<std::ptrdiff_t>(order.size()), v.end(),
-              scratch.begin() + static_cast<std::ptrdiff_t>(order.size()));
-    v.swap(scratch);
-  }
-
   std::int64_t net_charge(std::int64_t i) const { return top[i] + bottom[i]; }
 
-  // Reorders the active slots: new slot k holds what old slot order[k] held. Forces are cleared,
-  // not carried: grains are reordered only between the drift and the force computation, where
-  // the forces are zero anyway; moving three arrays of zeros would be wasted work.
-  void permute_active(const std::vector<std::uint32_t>& order) {
+  // Reorders the active slots: new slot k holds what old slot order[k] held; the arrays are
+  // shared out among the team's threads. Forces are cleared, not carried: grains are reordered
+  // only between the drift and the force computation, where the forces are zero anyway.
+  void permute_active(const std::vector<std::uint32_t>& order, ThreadTeam& team) {
+    std::vector<std::function<void(Scratch&)>> tasks;
     for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &radius, &mass, &inv_mass}) {
-      permute(*v, order, scratch_real_);
-    }
-    for (auto* f : {&fx, &fy, &fz}) std::fill(f->begin(), f->end(), 0.0);
-    permute(id, order, scratch_id_);
-    if (charged()) {
-      permute(top, order, scratch_charge_);
-      permute(bottom, order, scratch_charge_);
+      tasks.emplace_back([v, &order](Scratch& s) { permute(*v, order, s.real); });
     }
     for (auto& h : wall_history) {
-      if (!h.empty()) permute(h, order, scratch_real_);
+      if (!h.empty()) tasks.emplace_back([&h, &order](Scratch& s) { permute(h, order, s.real); });
     }
+    tasks.emplace_back([this, &order](Scratch& s) { permute(id, order, s.id); });
+    if (charged()) {
+      tasks.emplace_back([this, &order](Scratch& s) { permute(top, order, s.charge); });
+      tasks.emplace_back([this, &order](Scratch& s) { permute(bottom, order, s.charge); });
+    }
+    for (auto* f : {&fx, &fy, &fz}) {
+      tasks.emplace_back([f](Scratch&) { std::fill(f->begin(), f->end(), 0.0); });
+    }
+    scratch_.resize(static_cast<std::size_t>(team.size()));
+    team.parallel_for(static_cast<std::int64_t>(tasks.size()),
+                      [&](int part, std::int64_t begin, std::int64_t end) {
+                        for (std::int64_t t = begin; t < end; ++t) tasks[t](scratch_[part]);
+                      });
   }
 
   void swap_slots(std::int64_t a, std::int64_t b) {
@@ -93,9 +93,24 @@ struct GrainState {
   }
 
  private:
-  std::vector<double> scratch_real_;
-  std::vector<std::uint32_t> scratch_id_;
-  std::vector<std::int64_t> scratch_charge_;
+  // A scratch array keeps its capacity between calls, so reordering every rebuild allocates
+  // nothing; each thread has its own.
+  struct Scratch {
+    std::vector<double> real;
+    std::vector<std::uint32_t> id;
+    std::vector<std::int64_t> charge;
+  };
+  template <class T>
+  static void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order,
+                      std::vector<T>& scratch) {
+    scratch.resize(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
+    std::copy(v.begin() + static_cast<std::ptrdiff_t>(order.size()), v.end(),
+              scratch.begin() + static_cast<std::ptrdiff_t>(order.size()));
+    v.swap(scratch);
+  }
+
+  std::vector<Scratch> scratch_;
 };
 
 }  // namespace grainstorm

@@ -1,9 +1,11 @@
 #include "neighbor_list.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cfloat>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 namespace grainstorm {
 
@@ -31,8 +33,8 @@ NeighborList::NeighborList(double lx, double ly, bool periodic, double skin, dou
 bool NeighborList::stale(const GrainState& g, ThreadTeam& team) const {
   if (static_cast<std::int64_t>(x0_.size()) != g.active) return true;
   // The two largest squared displacements, per part, then over the parts.
-  std::vector<std::array<double, 2>> largest(static_cast<std::size_t>(team.size()), {0.0, 0.0});
-  team.parallel_for(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
+  std::vector<std::array<double, 2>> largest(static_cast<std::size_t>(team.chunks()), {0.0, 0.0});
+  team.parallel_chunks(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
     double first = 0.0, second = 0.0;
     for (std::int64_t i = begin; i < end; ++i) {
       const double dx = g.x[i] - x0_[i], dy = g.y[i] - y0_[i], dz = g.z[i] - z0s_[i];
@@ -56,24 +58,32 @@ bool NeighborList::stale(const GrainState& g, ThreadTeam& team) const {
   return std::sqrt(first) + std::sqrt(second) > skin_;
 }
 
-void NeighborList::wrap(GrainState& g) const {
+void NeighborList::wrap(GrainState& g, ThreadTeam& team) const {
   if (!periodic_) return;
-  for (std::int64_t i = 0; i < g.active; ++i) {
-    g.x[i] -= lx_ * std::floor(g.x[i] / lx_);
-    g.y[i] -= ly_ * std::floor(g.y[i] / ly_);
-    // floor() of a tiny negative value can land exactly on the upper edge
-    if (g.x[i] >= lx_) g.x[i] = 0.0;
-    if (g.y[i] >= ly_) g.y[i] = 0.0;
-  }
+  team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      g.x[i] -= lx_ * std::floor(g.x[i] / lx_);
+      g.y[i] -= ly_ * std::floor(g.y[i] / ly_);
+      // floor() of a tiny negative value can land exactly on the upper edge
+      if (g.x[i] >= lx_) g.x[i] = 0.0;
+      if (g.y[i] >= ly_) g.y[i] = 0.0;
+    }
+  });
 }
 
-void NeighborList::sort_into_cells(GrainState& g) {
+void NeighborList::size_grid(const GrainState& g, ThreadTeam& team) {
   const std::int64_t n = g.active;
-  double zmin = 0.0, zmax = 0.0;
-  if (n > 0) {
-    const auto [lo, hi] = std::minmax_element(g.z.begin(), g.z.begin() + n);
-    zmin = *lo;
-    zmax = *hi;
+  std::vector<std::array<double, 2>> range(static_cast<std::size_t>(team.size()),
+                                           {HUGE_VAL, -HUGE_VAL});
+  team.parallel_for(n, [&](int part, std::int64_t begin, std::int64_t end) {
+    if (begin == end) return;
+    const auto [lo, hi] = std::minmax_element(g.z.begin() + begin, g.z.begin() + end);
+    range[part] = {*lo, *hi};
+  });
+  double zmin = n > 0 ? HUGE_VAL : 0.0, zmax = n > 0 ? -HUGE_VAL : 0.0;
+  for (const auto& [lo, hi] : range) {
+    zmin = std::min(zmin, lo);
+    zmax = std::max(zmax, hi);
   }
   ncx_ = std::max(1, static_cast<int>(lx_ / cutoff_));
   ncy_ = std::max(1, static_cast<int>(ly_ / cutoff_));
@@ -86,82 +96,149 @@ void NeighborList::sort_into_cells(GrainState& g) {
       std::clamp<std::int64_t>(static_cast<std::int64_t>((zmax - zmin) / cutoff_), 1, max_layers));
   z0_ = zmin;
   wz_ = std::max(cutoff_, (zmax - zmin) / ncz_);
-
-  const std::int64_t ncells = std::int64_t{ncx_} * ncy_ * ncz_;
-  cell_start_.assign(static_cast<std::size_t>(ncells + 1), 0);
-  cell_of_.resize(static_cast<std::size_t>(n));
-  for (std::int64_t i = 0; i < n; ++i) {
-    const int cx = std::clamp(static_cast<int>(g.x[i] / wx_), 0, ncx_ - 1);
-    const int cy = std::clamp(static_cast<int>(g.y[i] / wy_), 0, ncy_ - 1);
-    const int cz = std::clamp(static_cast<int>((g.z[i] - z0_) / wz_), 0, ncz_ - 1);
-    cell_of_[i] = (std::int64_t{cy} * ncx_ + cx) * ncz_ + cz;
-    ++cell_start_[cell_of_[i] + 1];
-  }
-  for (std::int64_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
-  order_.resize(static_cast<std::size_t>(n));
-  std::vector<std::int64_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::int64_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-  g.permute_active(order_);
-  for (std::int64_t c = 0; c < ncells; ++c) {
-    std::fill(cell_of_.begin() + cell_start_[c], cell_of_.begin() + cell_start_[c + 1], c);
-  }
 }
 
-// Half the pairs or so touch, at random: written unconditionally and kept by advancing `at`, so
-// there is no branch to mispredict.
+// A counting sort, in parallel: each part bins and counts its own grains, then places them after
+// the same cell's grains of the parts before it, which is the serial order.
+void NeighborList::sort_into_cells(GrainState& g, ThreadTeam& team) {
+  const std::int64_t n = g.active;
+  size_grid(g, team);
+  const std::int64_t ncells = std::int64_t{ncx_} * ncy_ * ncz_;
+  cell_of_.resize(static_cast<std::size_t>(n));
+  part_fill_.resize(static_cast<std::size_t>(team.size()));
+  team.parallel_for(n, [&](int part, std::int64_t begin, std::int64_t end) {
+    std::vector<std::int64_t>& count = part_fill_[part];
+    count.assign(static_cast<std::size_t>(ncells), 0);
+    for (std::int64_t i = begin; i < end; ++i) {
+      const int cx = std::clamp(static_cast<int>(g.x[i] / wx_), 0, ncx_ - 1);
+      const int cy = std::clamp(static_cast<int>(g.y[i] / wy_), 0, ncy_ - 1);
+      const int cz = std::clamp(static_cast<int>((g.z[i] - z0_) / wz_), 0, ncz_ - 1);
+      cell_of_[i] = (std::int64_t{cy} * ncx_ + cx) * ncz_ + cz;
+      ++count[cell_of_[i]];
+    }
+  });
+  first_slots(ncells, team);
+  order_.resize(static_cast<std::size_t>(n));
+  team.parallel_for(n, [&](int part, std::int64_t begin, std::int64_t end) {
+    std::vector<std::int64_t>& fill = part_fill_[part];
+    for (std::int64_t i = begin; i < end; ++i) {
+      order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    }
+  });
+  g.permute_active(order_, team);
+  sorted_cell_.resize(static_cast<std::size_t>(n));
+  team.parallel_for(n, [&](int, std::int64_t begin, std::int64_t end) {
+    for (std::int64_t k = begin; k < end; ++k) sorted_cell_[k] = cell_of_[order_[k]];
+  });
+  cell_of_.swap(sorted_cell_);
+}
+
+// Turns the parts' counts into the first slot of each part's grains in each cell, and fills
+// cell_start_: a prefix sum over (cell, part), computed for ranges of cells in parallel.
+void NeighborList::first_slots(std::int64_t ncells, ThreadTeam& team) {
+  cell_start_.resize(static_cast<std::size_t>(ncells + 1));
+  std::vector<std::int64_t> range_total(static_cast<std::size_t>(team.size()) + 1, 0);
+  team.parallel_for(ncells, [&](int range, std::int64_t begin, std::int64_t end) {
+    std::int64_t total = 0;
+    for (std::int64_t c = begin; c < end; ++c) {
+      for (const auto& count : part_fill_) total += count[c];
+    }
+    range_total[range + 1] = total;
+  });
+  for (std::size_t r = 1; r < range_total.size(); ++r) range_total[r] += range_total[r - 1];
+  team.parallel_for(ncells, [&](int range, std::int64_t begin, std::int64_t end) {
+    std::int64_t at = range_total[range];
+    for (std::int64_t c = begin; c < end; ++c) {
+      cell_start_[c] = at;
+      for (auto& fill : part_fill_) at += std::exchange(fill[c], at);  // count -> first slot
+    }
+  });
+  cell_start_[ncells] = range_total.back();
+}
+
 // Single precision halves what the search reads and doubles the candidates per vector. Every
 // coordinate is taken relative to the grid's corner, so its rounding error is below
 // FLT_EPSILON times the grid's extent; `reach_margin_` (the skin plus ten times that) makes the
 // single-precision test pass for every pair that the double-precision one would, and at most a
 // few pairs more, which the force loop tests exactly anyway.
-void NeighborList::copy_single_precision(const GrainState& g) {
+void NeighborList::copy_single_precision(const GrainState& g, ThreadTeam& team) {
   const std::int64_t n = g.active;
-  for (auto* v : {&xf_, &yf_, &zf_, &rf_}) v->assign(static_cast<std::size_t>(n + kLanes), 0.0f);
-  for (std::int64_t i = 0; i < n; ++i) {
-    xf_[i] = static_cast<float>(g.x[i]);
-    yf_[i] = static_cast<float>(g.y[i]);
-    zf_[i] = static_cast<float>(g.z[i] - z0_);
-    rf_[i] = static_cast<float>(g.radius[i]);
-  }
+  for (auto* v : {&xf_, &yf_, &zf_, &rf_}) v->resize(static_cast<std::size_t>(n + kLanes), 0.0f);
+  team.parallel_for(n, [&](int, std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      xf_[i] = static_cast<float>(g.x[i]);
+      yf_[i] = static_cast<float>(g.y[i]);
+      zf_[i] = static_cast<float>(g.z[i] - z0_);
+      rf_[i] = static_cast<float>(g.radius[i]);
+    }
+  });
   const double extent = std::max({lx_, ly_, wz_ * ncz_}) + cutoff_;
   reach_margin_ = static_cast<float>(skin_ + 10.0 * FLT_EPSILON * extent);
 }
 
-void NeighborList::collect_touching() {
-  touching_.resize(neighbor_.size());
-  std::size_t at = 0;
-  for (std::size_t i = 0; i + 1 < start_.size(); ++i) {
-    for (std::int64_t k = start_[i]; k < start_[i + 1]; ++k) {
-      touching_[at] = {id0_[i], id0_[neighbor_[k]], history_[k]};
-      at += history_[k] > 0.0;
-    }
+// Half the pairs or so touch, at random: written unconditionally and kept by advancing `at`, so
+// there is no branch to mispredict. Each part collects its own owners' contacts.
+void NeighborList::collect_touching(ThreadTeam& team) {
+  touching_.resize(static_cast<std::size_t>(team.size()));
+  if (start_.empty()) {  // the first build
+    for (auto& part : touching_) part.clear();
+    return;
   }
-  touching_.resize(at);
+  team.parallel_for(static_cast<std::int64_t>(start_.size() - 1), [&](int part, std::int64_t begin,
+                                                                      std::int64_t end) {
+    std::vector<Touching>& touching = touching_[part];
+    touching.resize(static_cast<std::size_t>(start_[end] - start_[begin]));
+    std::size_t at = 0;
+    for (std::int64_t i = begin; i < end; ++i) {
+      for (std::int64_t k = start_[i]; k < start_[i + 1]; ++k) {
+        touching[at] = {id0_[i], id0_[neighbor_[k]], history_[k]};
+        at += history_[k] > 0.0;
+      }
+    }
+    touching.resize(at);
+  });
 }
 
 // Files each carried contact under both of its grains' new slots (a counting sort), so the pair
-// search finds a pair's history among the few contacts of its owner.
-void NeighborList::index_touching(const GrainState& g) {
-  slot_of_id_.assign(g.id.size(), UINT32_MAX);
-  for (std::int64_t i = 0; i < g.active; ++i) slot_of_id_[g.id[i]] = static_cast<std::uint32_t>(i);
+// search finds a pair's history among the few contacts of its owner. The threads file their own
+// parts' contacts with atomic counters: the order of a slot's contacts then varies, which nothing
+// depends on (a pair touches through one periodic image at most: the box is two cutoffs wide).
+void NeighborList::index_touching(const GrainState& g, ThreadTeam& team) {
+  slot_of_id_.resize(g.id.size());
+  for (std::int64_t i = g.active; i < g.size(); ++i) slot_of_id_[g.id[i]] = UINT32_MAX;  // waiting
+  team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
+    for (std::int64_t i = begin; i < end; ++i) slot_of_id_[g.id[i]] = static_cast<std::uint32_t>(i);
+  });
   partner_start_.assign(static_cast<std::size_t>(g.active + 1), 0);
   const auto in_box = [&](const Touching& t) {
     return slot_of_id_[t.a] != UINT32_MAX && slot_of_id_[t.b] != UINT32_MAX;
   };
-  for (const Touching& t : touching_) {
-    if (!in_box(t)) continue;
-    ++partner_start_[slot_of_id_[t.a] + 1];
-    ++partner_start_[slot_of_id_[t.b] + 1];
-  }
+  const auto bump = [](std::int64_t& counter) {
+    return std::atomic_ref<std::int64_t>(counter).fetch_add(1, std::memory_order_relaxed);
+  };
+  const auto parts = static_cast<std::int64_t>(touching_.size());
+  team.parallel_for(parts, [&](int, std::int64_t begin, std::int64_t end) {
+    for (std::int64_t p = begin; p < end; ++p) {
+      for (const Touching& t : touching_[p]) {
+        if (!in_box(t)) continue;
+        bump(partner_start_[slot_of_id_[t.a] + 1]);
+        bump(partner_start_[slot_of_id_[t.b] + 1]);
+      }
+    }
+  });
   for (std::int64_t i = 0; i < g.active; ++i) partner_start_[i + 1] += partner_start_[i];
   partners_.resize(static_cast<std::size_t>(partner_start_[g.active]));
-  std::vector<std::int64_t> fill(partner_start_.begin(), partner_start_.end() - 1);
-  for (const Touching& t : touching_) {
-    if (!in_box(t)) continue;
-    const std::uint32_t sa = slot_of_id_[t.a], sb = slot_of_id_[t.b];
-    partners_[fill[sa]++] = {sb, t.history};
-    partners_[fill[sb]++] = {sa, t.history};
-  }
+  partner_fill_.assign(partner_start_.begin(), partner_start_.end() - 1);
+  team.parallel_for(parts, [&](int, std::int64_t begin, std::int64_t end) {
+    for (std::int64_t p = begin; p < end; ++p) {
+      for (const Touching& t : touching_[p]) {
+        if (!in_box(t)) continue;
+        const std::uint32_t sa = slot_of_id_[t.a], sb = slot_of_id_[t.b];
+        partners_[bump(partner_fill_[sa])] = {sb, t.history};
+        partners_[bump(partner_fill_[sb])] = {sa, t.history};
+      }
+    }
+  });
 }
 
 // Cells are numbered z fastest, so a column's cells are consecutive slots and each column of the
@@ -283,45 +360,55 @@ void NeighborList::carry_history(std::int64_t begin, std::int64_t end, Part& par
   }
 }
 
-void NeighborList::gather(const std::vector<Part>& parts, std::int64_t active) {
-  std::size_t total = 0;
-  for (const auto& p : parts) total += p.neighbor.size();
+// Each part's pairs are copied to their place in the whole list by the part's own thread.
+void NeighborList::gather(std::int64_t active, ThreadTeam& team) {
+  std::vector<std::size_t> first_pair(parts_.size() + 1, 0);
+  std::vector<std::int64_t> first_owner(parts_.size() + 1, 0);
+  for (std::size_t p = 0; p < parts_.size(); ++p) {
+    first_pair[p + 1] = first_pair[p] + parts_[p].neighbor.size();
+    first_owner[p + 1] = first_owner[p] + static_cast<std::int64_t>(parts_[p].count.size());
+  }
+  const std::size_t total = first_pair.back();
   neighbor_.resize(total);
   image_.resize(total);
   history_.resize(total);
-  start_.assign(static_cast<std::size_t>(active + 1), 0);
-  std::size_t at = 0;
-  std::int64_t slot = 0;
-  for (const auto& p : parts) {
-    std::copy(p.neighbor.begin(), p.neighbor.end(),
-              neighbor_.begin() + static_cast<std::ptrdiff_t>(at));
-    std::copy(p.image.begin(), p.image.end(), image_.begin() + static_cast<std::ptrdiff_t>(at));
-    std::copy(p.history.begin(), p.history.end(),
-              history_.begin() + static_cast<std::ptrdiff_t>(at));
-    at += p.neighbor.size();
-    for (std::int64_t c : p.count) {
-      start_[slot + 1] = start_[slot] + c;
-      ++slot;
+  start_.resize(static_cast<std::size_t>(active + 1));
+  start_[0] = 0;
+  team.parallel_for(static_cast<std::int64_t>(parts_.size()), [&](int, std::int64_t begin,
+                                                                   std::int64_t end) {
+    for (auto p = static_cast<std::size_t>(begin); p < static_cast<std::size_t>(end); ++p) {
+      const Part& part = parts_[p];
+      const auto at = static_cast<std::ptrdiff_t>(first_pair[p]);
+      std::copy(part.neighbor.begin(), part.neighbor.end(), neighbor_.begin() + at);
+      std::copy(part.image.begin(), part.image.end(), image_.begin() + at);
+      std::copy(part.history.begin(), part.history.end(), history_.begin() + at);
+      auto pairs = static_cast<std::int64_t>(first_pair[p]);
+      std::int64_t slot = first_owner[p];
+      for (const std::int64_t c : part.count) start_[++slot] = (pairs += c);
     }
-  }
+  });
 }
 
 void NeighborList::rebuild(GrainState& g, ThreadTeam& team) {
-  collect_touching();
-  wrap(g);
-  sort_into_cells(g);
-  copy_single_precision(g);
+  collect_touching(team);
+  wrap(g, team);
+  sort_into_cells(g, team);
+  copy_single_precision(g, team);
   tabulate_stencils();
-  index_touching(g);
-  parts_.resize(static_cast<std::size_t>(team.size()));
-  team.parallel_for(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
+  index_touching(g, team);
+  parts_.resize(static_cast<std::size_t>(team.chunks()));
+  team.parallel_chunks(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
     find_pairs(begin, end, parts_[part]);
   });
-  gather(parts_, g.active);
-  x0_.assign(g.x.begin(), g.x.begin() + g.active);
-  y0_.assign(g.y.begin(), g.y.begin() + g.active);
-  z0s_.assign(g.z.begin(), g.z.begin() + g.active);
-  id0_.assign(g.id.begin(), g.id.begin() + g.active);
+  gather(g.active, team);
+  for (auto* v : {&x0_, &y0_, &z0s_}) v->resize(static_cast<std::size_t>(g.active));
+  id0_.resize(static_cast<std::size_t>(g.active));
+  team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
+    std::copy(g.x.begin() + begin, g.x.begin() + end, x0_.begin() + begin);
+    std::copy(g.y.begin() + begin, g.y.begin() + end, y0_.begin() + begin);
+    std::copy(g.z.begin() + begin, g.z.begin() + end, z0s_.begin() + begin);
+    std::copy(g.id.begin() + begin, g.id.begin() + end, id0_.begin() + begin);
+  });
   ++builds_;
 }
 

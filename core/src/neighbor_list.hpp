@@ -66,17 +66,19 @@ class NeighborList {
     std::vector<double> mark;         // by slot: history of a contact of the owner at hand
   };
 
-  void wrap(GrainState& g) const;
-  void sort_into_cells(GrainState& g);
-  void copy_single_precision(const GrainState& g);
-  void collect_touching();
+  void wrap(GrainState& g, ThreadTeam& team) const;
+  void size_grid(const GrainState& g, ThreadTeam& team);
+  void sort_into_cells(GrainState& g, ThreadTeam& team);
+  void first_slots(std::int64_t ncells, ThreadTeam& team);
+  void copy_single_precision(const GrainState& g, ThreadTeam& team);
+  void collect_touching(ThreadTeam& team);
   int stencil(std::int64_t cell, std::array<Stencil, kMaxStencils>& out) const;
   void tabulate_stencils();
-  void index_touching(const GrainState& g);
+  void index_touching(const GrainState& g, ThreadTeam& team);
   // The pairs owned by slots [begin, end), with their carried history.
   void find_pairs(std::int64_t begin, std::int64_t end, Part& part) const;
   void carry_history(std::int64_t begin, std::int64_t end, Part& part) const;
-  void gather(const std::vector<Part>& parts, std::int64_t active);
+  void gather(std::int64_t active, ThreadTeam& team);
 
   double lx_, ly_;
   bool periodic_;
@@ -87,14 +89,17 @@ class NeighborList {
   std::vector<std::int64_t> cell_start_;  // slots of cell c: [cell_start_[c], cell_start_[c+1])
   std::vector<std::uint32_t> order_;
   std::vector<std::int64_t> cell_of_;  // after sorting: the cell of each slot
+  std::vector<std::int64_t> sorted_cell_;
+  std::vector<std::vector<std::int64_t>> part_fill_;  // per part and cell: count, then next slot
   // Single-precision copies for the pair search, padded by kLanes; z from the grid's bottom.
   std::vector<float> xf_, yf_, zf_, rf_;
   float reach_margin_ = 0.0f;
   std::vector<double> x0_, y0_, z0s_;  // positions at the last build
   std::vector<std::uint32_t> id0_;     // grain ids by slot at the last build
-  std::vector<Touching> touching_;
+  std::vector<std::vector<Touching>> touching_;  // per part, in owner order
   std::vector<std::uint32_t> slot_of_id_;
   std::vector<std::int64_t> partner_start_;  // CSR by slot into partners_
+  std::vector<std::int64_t> partner_fill_;
   std::vector<Partner> partners_;
   std::vector<Part> parts_;
   // Every cell's forward neighbours, recomputed only when the grid's shape changes.

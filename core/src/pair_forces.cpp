@@ -99,8 +99,8 @@ class PairKernel final : public PairForces {
       w.counters.collisions += sink.collisions;
       return;
     }
-    sinks_.resize(static_cast<std::size_t>(w.team.size()));
-    w.team.parallel_for(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
+    sinks_.resize(static_cast<std::size_t>(w.team.chunks()));
+    w.team.parallel_chunks(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
       ThreadSink& sink = sinks_[part];
       sink.reset(w, begin, end);
       loop(w, begin, end, sink);

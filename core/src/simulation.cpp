@@ -70,7 +70,7 @@ struct Simulation::Impl {
   // are cleared in the same pass for the force computation that follows.
   void kick_drift(double half_dt, double dt) {
     GrainState& g = world.grains;
-    world.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
+    world.team.parallel_chunks(g.active, [&](int, std::int64_t begin, std::int64_t end) {
       const double* m = g.inv_mass.data();
       kick_drift_axis(g.x.data(), g.vx.data(), g.fx.data(), m, half_dt, dt, begin, end);
       kick_drift_axis(g.y.data(), g.vy.data(), g.fy.data(), m, half_dt, dt, begin, end);
@@ -80,7 +80,7 @@ struct Simulation::Impl {
 
   void kick(double half_dt) {
     GrainState& g = world.grains;
-    world.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
+    world.team.parallel_chunks(g.active, [&](int, std::int64_t begin, std::int64_t end) {
       const double* m = g.inv_mass.data();
       kick_axis(g.vx.data(), g.fx.data(), m, half_dt, begin, end);
       kick_axis(g.vy.data(), g.fy.data(), m, half_dt, begin, end);

@@ -1,6 +1,14 @@
 #include "thread_team.hpp"
 
+#include <chrono>
+
 namespace grainstorm {
+
+namespace {
+// Long enough to bridge the serial code between two loops of a step, short enough not to matter
+// to other jobs on the machine when the simulation is done.
+constexpr auto kSpin = std::chrono::microseconds(50);
+}  // namespace
 
 ThreadTeam::ThreadTeam(int threads) : size_(threads < 1 ? 1 : threads) {
   for (int part = 1; part < size_; ++part) workers_.emplace_back([this, part] { serve(part); });
@@ -15,42 +23,67 @@ ThreadTeam::~ThreadTeam() {
   for (auto& t : workers_) t.join();
 }
 
+template <class Ready>
+void ThreadTeam::await(std::condition_variable& cv, Ready ready) {
+  const auto until = std::chrono::steady_clock::now() + kSpin;
+  while (!ready()) {
+    if (std::chrono::steady_clock::now() > until) {
+      std::unique_lock lock(mutex_);
+      cv.wait(lock, ready);
+      return;
+    }
+  }
+}
+
 void ThreadTeam::parallel_for(std::int64_t n, const Work& work) {
+  run(n, size_, false, work);
+}
+
+void ThreadTeam::parallel_chunks(std::int64_t n, const Work& work) {
+  run(n, chunks(), true, work);
+}
+
+void ThreadTeam::run(std::int64_t n, int parts, bool shared, const Work& work) {
   if (size_ == 1) {
     work(0, 0, n);
     return;
   }
   {
+    // Under the mutex, so a worker that is about to sleep cannot miss the new generation.
     std::lock_guard lock(mutex_);
     work_ = &work;
     n_ = n;
-    pending_ = size_ - 1;
-    ++generation_;
+    parts_ = parts;
+    shared_ = shared;
+    next_.store(0);
+    pending_.store(size_ - 1);
+    generation_.fetch_add(1);
   }
   start_.notify_all();
-  work(0, 0, n / size_);
-  std::unique_lock lock(mutex_);
-  done_.wait(lock, [this] { return pending_ == 0; });
-  work_ = nullptr;
+  do_share(0);
+  await(done_, [this] { return pending_.load() == 0; });
 }
 
-void ThreadTeam::serve(int part) {
+// Runs under the generation it was woken for: work_, n_ and parts_ do not change until every
+// thread has reported done.
+void ThreadTeam::do_share(int thread) {
+  const auto part = [this](int p) { (*work_)(p, n_ * p / parts_, n_ * (p + 1) / parts_); };
+  if (!shared_) {
+    part(thread);
+    return;
+  }
+  for (int p = next_.fetch_add(1); p < parts_; p = next_.fetch_add(1)) part(p);
+}
+
+void ThreadTeam::serve(int thread) {
   std::uint64_t seen = 0;
   for (;;) {
-    const Work* work;
-    std::int64_t n;
-    {
-      std::unique_lock lock(mutex_);
-      start_.wait(lock, [&] { return stopping_ || generation_ != seen; });
-      if (stopping_) return;
-      seen = generation_;
-      work = work_;
-      n = n_;
-    }
-    (*work)(part, n * part / size_, n * (part + 1) / size_);
-    {
-      std::lock_guard lock(mutex_);
-      --pending_;
+    await(start_, [&] { return stopping_.load() || generation_.load() != seen; });
+    if (stopping_.load()) return;
+    seen = generation_.load();  // after work_, n_, parts_ and shared_ were written
+    do_share(thread);
+    if (pending_.fetch_sub(1) == 1) {
+      std::lock_guard lock(mutex_);  // the caller may be between its check and its sleep
     }
     done_.notify_one();
   }

@@ -1,8 +1,13 @@
 // A fixed team of threads for one simulation's parallel loops. The range [0, n) is always cut into
 // the same contiguous parts for a given team size, and every reduction is done in part order, so
-// a run is deterministic for a fixed thread count. With one thread, work runs inline.
+// a run is deterministic for a fixed thread count, whichever thread runs which part. With one
+// thread, work runs inline.
+// A step has several parallel loops a few hundred microseconds apart, so the threads first spin
+// briefly for the next one (waking a sleeping thread costs tens of microseconds on a VM), then
+// sleep.
 #pragma once
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -22,12 +27,23 @@ class ThreadTeam {
   ThreadTeam& operator=(const ThreadTeam&) = delete;
 
   int size() const { return size_; }
-  // Runs work(part, begin, end) on size() contiguous parts of [0, n) at once; returns when all
-  // parts are done. Part p is always [n p / size, n (p + 1) / size).
+  // Runs work(part, begin, end) on size() contiguous parts of [0, n), thread p on part p; returns
+  // when all parts are done. Part p is always [n p / size, n (p + 1) / size).
   void parallel_for(std::int64_t n, const Work& work);
+  // The same on chunks() smaller parts, which the threads take in turn as they finish: a thread
+  // slowed down by the machine holds the others up by one chunk at most. For the big loops.
+  void parallel_chunks(std::int64_t n, const Work& work);
+  int chunks() const { return size_ == 1 ? 1 : kChunksPerThread * size_; }
 
  private:
-  void serve(int part);
+  static constexpr int kChunksPerThread = 4;
+
+  void run(std::int64_t n, int parts, bool shared, const Work& work);
+  void do_share(int thread);
+  void serve(int thread);
+  // Spins, then sleeps, until `ready` holds (checked under the mutex before sleeping).
+  template <class Ready>
+  void await(std::condition_variable& cv, Ready ready);
 
   int size_;
   std::vector<std::thread> workers_;
@@ -35,9 +51,12 @@ class ThreadTeam {
   std::condition_variable start_, done_;
   const Work* work_ = nullptr;
   std::int64_t n_ = 0;
-  std::uint64_t generation_ = 0;
-  int pending_ = 0;
-  bool stopping_ = false;
+  int parts_ = 1;
+  bool shared_ = false;         // parts taken in turn (parallel_chunks) or one per thread
+  std::atomic<int> next_{0};    // the next part to take
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stopping_{false};
 };
 
 }  // namespace grainstorm

@@ -9,7 +9,7 @@ class GravityEffect final : public Effect {
 
   void add_forces(World& w) override {
     GrainState& s = w.grains;
-    w.team.parallel_for(s.active, [&](int, std::int64_t begin, std::int64_t end) {
+    w.team.parallel_chunks(s.active, [&](int, std::int64_t begin, std::int64_t end) {
       for (std::int64_t i = begin; i < end; ++i) s.fz[i] -= s.mass[i] * g_;
     });
   }
