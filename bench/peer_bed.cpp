@@ -3,7 +3,9 @@
 // t_c = pi sqrt(m/2 / k), skin, vibrating floor (A = 0.5 d, peak speed 2.7 sqrt(g d)) and lid at
 // 60 d. Like their decks: untimed settling, then two timed runs.
 // Usage: peer_bed DATAFILE [NSETTLE] [NRUN] [THREADS] [SKIN]
-// Prints: grainstorm N particle_steps_per_s mean_height kinetic_energy_per_grain (runs on stderr)
+// Prints: grainstorm N particle_steps_per_s mean_height kinetic_energy_per_grain height_error
+// kinetic_energy_error (standard errors of the means from 8 batch means; runs on stderr)
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "grainstorm/simulation.hpp"
 
@@ -54,7 +57,8 @@ Scene peer_scene(const std::string& data, int threads, double skin) {
   s.box.lid = 60.0;
   s.grains.polydispersity = 0.1;
   read_data(data, s);
-  s.contact = {grainstorm::ContactModel::spring_dashpot, 0.94, 2000.0};
+  // Unclamped, as the peers' hooke: the dashpot may pull at the end of a contact.
+  s.contact = {grainstorm::ContactModel::spring_dashpot, 0.94, 2000.0, false};
   s.effects.gravity = grainstorm::Gravity{};
   s.effects.vibrating_floor = grainstorm::VibratingFloor{0.5, 2.7 / (2.0 * std::numbers::pi * 0.5)};
   s.run.dt = std::numbers::pi * std::sqrt(0.5 / 2000.0) / 20.0;
@@ -62,6 +66,30 @@ Scene peer_scene(const std::string& data, int threads, double skin) {
   s.run.threads = threads;
   s.run.warmup_steps = 0;
   return s;
+}
+
+// The standard error of the mean of correlated samples, from 8 batch means (as bench/peers.sh
+// computes it for the peers' thermo rows).
+double standard_error(const std::vector<double>& samples) {
+  constexpr int kBatches = 8;
+  const auto per = samples.size() / kBatches;
+  if (per == 0) return NAN;
+  std::vector<double> means;
+  for (int b = 0; b < kBatches; ++b) {
+    double sum = 0.0;
+    for (std::size_t k = b * per; k < (b + 1) * per; ++k) sum += samples[k];
+    means.push_back(sum / static_cast<double>(per));
+  }
+  double mean = 0.0, var = 0.0;
+  for (const double m : means) mean += m / kBatches;
+  for (const double m : means) var += (m - mean) * (m - mean) / (kBatches - 1);
+  return std::sqrt(var / kBatches);
+}
+
+double mean_of(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (const double x : v) sum += x;
+  return sum / static_cast<double>(v.size());
 }
 
 }  // namespace
@@ -78,30 +106,33 @@ int main(int argc, char** argv) {
   grainstorm::Simulation sim(peer_scene(argv[1], threads, skin));
   sim.advance(settle);
   const auto n = static_cast<double>(sim.scene().grains.initial.size());
-  // Sampled every tenth of a run, like the decks' thermo output, for the physics comparison.
-  double sum = 0.0, height = 0.0, kinetic = 0.0;
-  int samples = 0;
+  // Sampled every 1000 steps (the decks' thermo interval as bench/peers.sh runs them), for the
+  // physics comparison.
+  const long every = std::min(1000L, std::max(1L, steps / 10));
+  std::vector<double> heights, kinetic;
+  double sum = 0.0;
   for (int run = 1; run <= 2; ++run) {
     const auto builds = sim.neighbor_builds();
     double wall = 0.0;
-    for (int part = 0; part < 10; ++part) {
+    for (long done = 0; done + every <= steps; done += every) {
       const auto start = std::chrono::steady_clock::now();
-      sim.advance(steps / 10);
+      sim.advance(every);
       wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const grainstorm::Frame f = sim.frame();
-      height += f.bed_height;
-      kinetic += f.kinetic_energy;
-      ++samples;
+      heights.push_back(f.bed_height);
+      kinetic.push_back(f.kinetic_energy);
     }
-    const double rate = n * static_cast<double>(steps / 10 * 10) / wall;
+    const long timed = steps / every * every;
+    const double rate = n * static_cast<double>(timed) / wall;
     sum += rate;
     std::fprintf(stderr,
                  "  grainstorm run%d: %.0f grains x %ld steps in %.2f s -> %.4g particle-steps/s"
                  " (%.1f steps per list build)\n",
-                 run, n, steps / 10 * 10, wall, rate,
-                 static_cast<double>(steps) / static_cast<double>(sim.neighbor_builds() - builds));
+                 run, n, timed, wall, rate,
+                 static_cast<double>(timed) / static_cast<double>(sim.neighbor_builds() - builds));
   }
-  // Same columns as the peers' lines, plus the mean height (d) and kinetic energy per grain.
-  std::printf("grainstorm %.0f %.4g %.3f %.3f\n", n, sum / 2.0, height / samples,
-              kinetic / samples);
+  // Same columns as the peers' lines, plus the mean height (d) and kinetic energy per grain and
+  // their standard errors.
+  std::printf("grainstorm %.0f %.4g %.3f %.3f %.3f %.3f\n", n, sum / 2.0, mean_of(heights),
+              mean_of(kinetic), standard_error(heights), standard_error(kinetic));
 }

@@ -3,20 +3,25 @@
 # physics in all three (spring-dashpot k = 2000 m g/d, e = 0.94, dt = t_c/20, skin 0.2 d, floor
 # z = A sin(2 pi f t) with peak speed 2.7 sqrt(g d), lid at 60 d, the same initial state), run
 # alternately REPEATS times on one thread each, then grainstorm alone at 100k grains on 1 and 2
-# threads. Prints particle-steps per second, mean height and kinetic energy per grain, and ratios.
+# threads. Prints particle-steps per second, mean height and kinetic energy per grain with their
+# standard errors (8 batch means of samples every 1000 steps; the decks run as given except that
+# their thermo output comes every 1000 steps instead of 10000), and ratios.
 # Usage: bench/peers.sh   (after scripts/build.sh release; installs lammps/liggghts if missing)
 # Environment: REPEATS (2), SIZES ("288 828 13248"), BIG (100000; 0 skips it), PEERS_DIR.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-peers="${PEERS_DIR:-$(cd .. && pwd)/shared/peers}"
 bed=build/release/bench/peer_bed
 work="$(mktemp -d)"
-cp -r "$peers/data" "$work/" && chmod -R u+w "$work"
+cp -r "${PEERS_DIR:-$(cd .. && pwd)/shared/peers}" "$work/peers" && chmod -R u+w "$work"
+peers="$work/peers"
+sed -i 's/^thermo\( *\)10000$/thermo\11000/' "$peers/lammps/bed.in" "$peers/liggghts/bed.in"
+grep -q '^thermo *1000$' "$peers/lammps/bed.in" "$peers/liggghts/bed.in"
+cp -r "$peers/data" "$work/"
 repeats="${REPEATS:-2}"
 results="$work/results.txt"
 
 steps_for() { case "$1" in 288) echo 100000;; 828) echo 40000;; 13248) echo 4000;; *) echo 1000;; esac; }
-settle_for() { case "$1" in 13248) echo 4000;; 288|828) echo 20000;; *) echo 2000;; esac; }
+settle_for() { case "$1" in 13248) echo 4000;; 288|828) echo 20000;; *) echo 4000;; esac; }
 edge_for() { case "$1" in 288|828) echo 8;; 13248) echo 32;; *) python3 -c "print(round(32*($1/13248)**0.5))";; esac; }
 
 data_for() {
@@ -25,13 +30,13 @@ data_for() {
   echo "$f"
 }
 
-peer() {  # peer CODE N: "CODE N rate height ke" from the deck's timed runs
+peer() {  # peer CODE N: "CODE N rate height ke height_error ke_error" from the deck's timed runs
   local code="$1" n="$2" logs="$work/logs"
   PEERS_WORK="$work/peer" PEERS_LOGDIR="$logs" N="$n" NRUN="$(steps_for "$n")" \
     NSETTLE="$(settle_for "$n")" SKIN=0.2 ONLY="$code" "$peers/run_peers.sh" 2>/dev/null |
     while read -r label atoms rate; do
       python3 - "$logs/${label}_N${n}_skin0.2.log" "$label" "$atoms" "$rate" <<'PY'
-import sys
+import math, sys
 rows, timed = [], 0
 for line in open(sys.argv[1]):
     if line.startswith("TIMED_RUN"): timed = 1
@@ -39,8 +44,17 @@ for line in open(sys.argv[1]):
     if timed and len(f) == 7 and f[0].isdigit():
         try: rows.append([float(x) for x in f])
         except ValueError: pass
-z = sum(r[4] for r in rows) / max(1, len(rows)); ke = sum(r[3] for r in rows) / max(1, len(rows))
-print(sys.argv[2], sys.argv[3], sys.argv[4], f"{z:.3f}", f"{ke:.3f}")
+# each run's first row is the step it starts at, which the previous run already printed
+rows = [r for k, r in enumerate(rows) if k == 0 or r[0] != rows[k - 1][0]][1:]
+def mean_error(xs, batches=8):  # as bench/peer_bed.cpp
+    per = len(xs) // batches
+    means = [sum(xs[b * per:(b + 1) * per]) / per for b in range(batches)] if per else []
+    m = sum(xs) / max(1, len(xs))
+    if len(means) < 2: return m, float("nan")
+    mm = sum(means) / batches
+    return m, math.sqrt(sum((x - mm) ** 2 for x in means) / (batches - 1) / batches)
+z, ez = mean_error([r[4] for r in rows]); ke, eke = mean_error([r[3] for r in rows])
+print(sys.argv[2], sys.argv[3], sys.argv[4], f"{z:.3f}", f"{ke:.3f}", f"{ez:.3f}", f"{eke:.3f}")
 PY
     done
 }
@@ -61,26 +75,33 @@ if [ "$big" != 0 ]; then
   for r in $(seq "$repeats"); do
     for t in 1 2; do
       echo "== N=$big threads=$t repeat $r $(date +%T)" >&2
-      "$bed" "$data" 200 1000 "$t" 2>/dev/null | sed "s/^grainstorm/grainstorm_t$t/" | tee -a "$results"
+      "$bed" "$data" "$(settle_for "$big")" 1000 "$t" 2>/dev/null | sed "s/^grainstorm/grainstorm_t$t/" | tee -a "$results"
     done
   done
 fi
 
 python3 - "$results" <<'PY'
-import collections, statistics, sys
+import collections, math, statistics, sys
 by = collections.defaultdict(list)
 for line in open(sys.argv[1]):
-    code, n, rate, z, ke = line.split()
-    by[(int(n), code)].append((float(rate), float(z), float(ke)))
-print("\n| N | code | particle-steps/s (median) | mean height [d] | KE per grain [m g d] | grainstorm / code |")
-print("|---|---|---|---|---|---|")
+    code, n, rate, z, ke, ez, eke = line.split()
+    by[(int(n), code)].append((float(rate), float(z), float(ke), float(ez), float(eke)))
+def agree(a, b):  # the means of grainstorm's and the peer's first run, within 2 combined errors
+    both = lambda k: (a[k] - b[k], 2 * math.hypot(a[k + 2], b[k + 2]))
+    return " / ".join("yes" if abs(d) <= e else f"no ({d:+.2f} vs {e:.2f})"
+                      for d, e in (both(1), both(2)))
+print("\n| N | code | particle-steps/s (median) | mean height [d] | KE per grain [m g d] "
+      "| grainstorm / code | height / KE agree with grainstorm's (2 sigma) |")
+print("|---|---|---|---|---|---|---|")
 for n in sorted({k[0] for k in by}):
     gs = by.get((n, "grainstorm")) or by.get((n, "grainstorm_t1"))
-    g = statistics.median(r for r, _, _ in gs)
+    g = statistics.median(r[0] for r in gs)
     for code in ("grainstorm", "grainstorm_t1", "grainstorm_t2", "lammps", "liggghts"):
         if (n, code) not in by: continue
         rs = by[(n, code)]
-        rate = statistics.median(r for r, _, _ in rs)
-        zs = ", ".join(f"{z:.2f}" for _, z, _ in rs); ks = ", ".join(f"{k:.2f}" for _, _, k in rs)
-        print(f"| {n} | {code} | {rate:.3g} | {zs} | {ks} | {g / rate:.2f} |")
+        rate = statistics.median(r[0] for r in rs)
+        z = f"{rs[0][1]:.2f} +- {rs[0][3]:.2f}"
+        ke = f"{rs[0][2]:.2f} +- {rs[0][4]:.2f}"
+        verdict = agree(gs[0], rs[0]) if code in ("lammps", "liggghts") else ""
+        print(f"| {n} | {code} | {rate:.3g} | {z} | {ke} | {g / rate:.2f} | {verdict} |")
 PY

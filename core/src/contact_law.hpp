@@ -37,14 +37,15 @@ struct WaltonBraun {
   }
 };
 
-// Linear spring-dashpot with the damping that gives restitution e for an undamped-free contact,
-// clamped at F >= 0 (no cohesion), as LAMMPS' and LIGGGHTS' hooke models.
+// Linear spring-dashpot with the damping that gives restitution e, clamped at F >= 0 (no
+// cohesion) unless the scene asks for the unclamped force of LAMMPS' and LIGGGHTS' hooke.
 struct SpringDashpot {
   static constexpr bool kNeedsMass = true;
   double k;
   double damping_per_sqrt_mass;  // gamma = this * sqrt(m_red)
+  bool clamp;
 
-  explicit SpringDashpot(const Contact& c) : k(c.stiffness) {
+  explicit SpringDashpot(const Contact& c) : k(c.stiffness), clamp(c.clamp) {
     const double log_e = std::log(c.restitution);
     damping_per_sqrt_mass =
         -2.0 * log_e * std::sqrt(k / (std::numbers::pi * std::numbers::pi + log_e * log_e));
@@ -53,7 +54,8 @@ struct SpringDashpot {
   double force(double delta, double approach_speed, double reduced_mass, double& history) const {
     history = std::max(history, delta);
     const double gamma = damping_per_sqrt_mass * std::sqrt(reduced_mass);
-    return std::max(0.0, k * delta + gamma * approach_speed);
+    const double f = k * delta + gamma * approach_speed;
+    return clamp ? std::max(0.0, f) : f;
   }
 
   double energy(double delta, double /*history*/) const { return 0.5 * k * delta * delta; }

@@ -48,6 +48,9 @@ void check_prerequisites(const Scene& s, std::vector<SceneProblem>& out) {
   if (e.splash_floor && e.vibrating_floor) {
     out.push_back({"/effects/vibrating_floor", "cannot be combined with effects.splash_floor"});
   }
+  if (!s.contact.clamp && s.contact.model != ContactModel::spring_dashpot) {
+    out.push_back({"/contact/clamp", "false is only for the spring-dashpot (Walton-Braun never pulls)"});
+  }
 }
 
 void check_box(const Scene& s, const Derived& d, std::vector<SceneProblem>& out) {

@@ -76,6 +76,11 @@ std::string Value::string() const {
   return json_->get<std::string>();
 }
 
+bool Value::boolean() const {
+  if (!json_->is_boolean()) fail("expected true or false");
+  return json_->get<bool>();
+}
+
 std::vector<Value> Value::array() const {
   if (!json_->is_array()) fail("expected an array");
   std::vector<Value> items;

@@ -27,6 +27,7 @@ class Value {
   std::int64_t integer() const;
   std::uint64_t unsigned_integer() const;
   std::string string() const;
+  bool boolean() const;
   std::vector<Value> array() const;
   template <std::size_t N>
   std::array<double, N> numbers() const;

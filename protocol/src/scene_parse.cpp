@@ -111,7 +111,7 @@ Grains parse_grains(const ObjectReader& top, const Box& box) {
 }
 
 Contact parse_contact(const Value& v) {
-  const ObjectReader o = v.object({"model", "restitution", "stiffness"});
+  const ObjectReader o = v.object({"model", "restitution", "stiffness", "clamp"});
   Contact c;
   read(o, "model", [&](const Value& x) { c.model = from_name(x, kContactModelNames); });
   read(o, "restitution", [&](const Value& x) {
@@ -119,6 +119,7 @@ Contact parse_contact(const Value& v) {
     if (!(c.restitution > 0 && c.restitution <= 1)) x.fail("must be in (0, 1]");
   });
   read(o, "stiffness", [&](const Value& x) { c.stiffness = positive(x); });
+  read(o, "clamp", [&](const Value& x) { c.clamp = x.boolean(); });
   return c;
 }
 

@@ -46,7 +46,8 @@ json grains_json(const Grains& grains) {
 json contact_json(const Contact& c) {
   return {{"model", to_name(c.model, kContactModelNames)},
           {"restitution", c.restitution},
-          {"stiffness", c.stiffness}};
+          {"stiffness", c.stiffness},
+          {"clamp", c.clamp}};
 }
 
 json effects_json(const Effects& e) {

@@ -84,6 +84,14 @@ TEST(Composition, PrerequisitesAreValidationErrors) {
   problems = check(s);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_EQ(problems[0].path, "/effects/vibrating_floor");
+
+  s = full_scene();
+  s.contact.clamp = false;  // Walton-Braun
+  problems = check(s);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].path, "/contact/clamp");
+  s.contact.model = ContactModel::spring_dashpot;
+  EXPECT_TRUE(check(s).empty());
 }
 
 TEST(Composition, BoxTooSmallForTheMinimumImage) {

@@ -1,15 +1,19 @@
 // Acceptance 1: a binary head-on impact (no gravity) rebounds with the restitution of the law.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "test_scenes.hpp"
 
 namespace grainstorm {
 namespace {
 
 // Measured restitution of a head-on impact at relative speed u along x.
-double measured_restitution(ContactModel model, double e, double u, double steps_per_contact) {
+double measured_restitution(ContactModel model, double e, double u, double steps_per_contact,
+                            bool clamp = true) {
   Scene s = test::bare_scene();
   s.contact.model = model;
+  s.contact.clamp = clamp;
   s.contact.restitution = e;
   s.run.steps_per_contact = steps_per_contact;
   const double gap = 0.02;
@@ -53,6 +57,27 @@ TEST_P(SpringDashpotRestitution, WithinTwoPercent) {
 // tested where the clamp is small.
 INSTANTIATE_TEST_SUITE_P(SpeedsAndRestitutions, SpringDashpotRestitution,
                          ::testing::Combine(::testing::Values(0.9, 0.94),
+                                            ::testing::Values(0.05, 0.5, 5.0)));
+
+// Unclamped (contact.clamp = false, the peers' hooke) the damping formula is exact, so the
+// restitution converges to e as the contact is resolved: within 1 % of e at 80 steps per contact,
+// and at least twice as close as at 20 (where it is 3.7 % off at e = 0.5, 0.6 % at e = 0.94).
+class UnclampedSpringDashpotRestitution
+    : public ::testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(UnclampedSpringDashpotRestitution, ConvergesToE) {
+  const auto [e, u] = GetParam();
+  const auto error = [&, e = e, u = u](double steps_per_contact) {
+    return std::abs(
+        measured_restitution(ContactModel::spring_dashpot, e, u, steps_per_contact, false) - e);
+  };
+  const double coarse = error(20.0), fine = error(80.0);
+  EXPECT_LT(fine, 0.01 * e) << "e = " << e << ", impact speed " << u;
+  EXPECT_LT(fine, 0.5 * coarse) << "e = " << e << ", impact speed " << u;
+}
+
+INSTANTIATE_TEST_SUITE_P(SpeedsAndRestitutions, UnclampedSpringDashpotRestitution,
+                         ::testing::Combine(::testing::Values(0.5, 0.94),
                                             ::testing::Values(0.05, 0.5, 5.0)));
 
 }  // namespace

@@ -73,6 +73,7 @@ TEST(SceneParse, WrongTypesAreRejected) {
                   "expected a number");
   expect_rejected(with("/effects/field/levitation_charge", true),
                   "/effects/field/levitation_charge", "expected a number");
+  expect_rejected(with("/contact/clamp", "no"), "/contact/clamp", "expected true or false");
   expect_rejected(with("/box", 8), "/box", "expected an object");
   expect_rejected(with("/effects/gravity", 1), "/effects/gravity", "expected an object");
   expect_rejected(with("/name", 5), "/name", "expected a string");

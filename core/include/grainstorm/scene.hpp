@@ -40,6 +40,9 @@ struct Contact {
   ContactModel model = ContactModel::walton_braun;
   double restitution = 0.94;
   double stiffness = 2000.0;  // K1 (Walton-Braun loading) or k (spring-dashpot), in m g / d
+  // Spring-dashpot only: false lets the dashpot pull at the end of a contact (F < 0), as
+  // LAMMPS' and LIGGGHTS' hooke do; the model's rule is F >= 0.
+  bool clamp = true;
 };
 
 // Effects: each is simulated only when present.
