@@ -2,12 +2,12 @@
 # grainstorm against LAMMPS and LIGGGHTS on the peers' vibrated bed (../shared/peers), the same
 # physics in all three (spring-dashpot k = 2000 m g/d, e = 0.94, dt = t_c/20, skin 0.2 d, floor
 # z = A sin(2 pi f t) with peak speed 2.7 sqrt(g d), lid at 60 d, the same initial state), run
-# alternately REPEATS times on one thread each, then grainstorm alone at 100k grains on 1 and 2
-# threads. Prints particle-steps per second, mean height and kinetic energy per grain with their
+# alternately REPEATS times on one thread each (at 13248 grains also grainstorm on 2 threads and
+# LAMMPS on 2 MPI ranks), then grainstorm alone at 100k grains on 1 and 2 threads. Prints particle-steps per second, mean height and kinetic energy per grain with their
 # standard errors (8 batch means of samples every 1000 steps; the decks run as given except that
 # their thermo output comes every 1000 steps instead of 10000), and ratios.
 # Usage: bench/peers.sh   (after scripts/build.sh release; installs lammps/liggghts if missing)
-# Environment: REPEATS (2), SIZES ("288 828 13248"), BIG (100000; 0 skips it), PEERS_DIR.
+# Environment: REPEATS (3), SIZES ("288 828 13248"), BIG (100000; 0 skips it), PEERS_DIR.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bed=build/release/bench/peer_bed
@@ -17,7 +17,7 @@ peers="$work/peers"
 sed -i 's/^thermo\( *\)10000$/thermo\11000/' "$peers/lammps/bed.in" "$peers/liggghts/bed.in"
 grep -q '^thermo *1000$' "$peers/lammps/bed.in" "$peers/liggghts/bed.in"
 cp -r "$peers/data" "$work/"
-repeats="${REPEATS:-2}"
+repeats="${REPEATS:-3}"
 results="$work/results.txt"
 
 steps_for() { case "$1" in 288) echo 100000;; 828) echo 40000;; 13248) echo 4000;; *) echo 1000;; esac; }
@@ -31,9 +31,10 @@ data_for() {
 }
 
 peer() {  # peer CODE N: "CODE N rate height ke height_error ke_error" from the deck's timed runs
-  local code="$1" n="$2" logs="$work/logs"
+  local code="$1" n="$2" logs="$work/logs" only="$1" mpi2=0
+  [ "$code" = lammps_np2 ] && only=none mpi2=1
   PEERS_WORK="$work/peer" PEERS_LOGDIR="$logs" N="$n" NRUN="$(steps_for "$n")" \
-    NSETTLE="$(settle_for "$n")" SKIN=0.2 ONLY="$code" "$peers/run_peers.sh" 2>/dev/null |
+    NSETTLE="$(settle_for "$n")" SKIN=0.2 ONLY="$only" MPI2="$mpi2" "$peers/run_peers.sh" 2>/dev/null |
     while read -r label atoms rate; do
       python3 - "$logs/${label}_N${n}_skin0.2.log" "$label" "$atoms" "$rate" <<'PY'
 import math, sys
@@ -66,6 +67,11 @@ for n in ${SIZES:-288 828 13248}; do
     peer lammps "$n" | tee -a "$results"
     "$bed" "$data" "$(settle_for "$n")" "$(steps_for "$n")" 1 2>/dev/null | tee -a "$results"
     peer liggghts "$n" | tee -a "$results"
+    if [ "$n" = 13248 ]; then
+      peer lammps_np2 "$n" | tee -a "$results"
+      "$bed" "$data" "$(settle_for "$n")" "$(steps_for "$n")" 2 2>/dev/null |
+        sed "s/^grainstorm/grainstorm_t2/" | tee -a "$results"
+    fi
   done
 done
 
@@ -91,17 +97,21 @@ def agree(a, b):  # the means of grainstorm's and the peer's first run, within 2
     return " / ".join("yes" if abs(d) <= e else f"no ({d:+.2f} vs {e:.2f})"
                       for d, e in (both(1), both(2)))
 print("\n| N | code | particle-steps/s (median) | mean height [d] | KE per grain [m g d] "
-      "| grainstorm / code | height / KE agree with grainstorm's (2 sigma) |")
+      "| grainstorm / code (2 cores: grainstorm_t2 / code) "
+      "| height / KE agree with grainstorm's (2 sigma) |")
 print("|---|---|---|---|---|---|---|")
 for n in sorted({k[0] for k in by}):
     gs = by.get((n, "grainstorm")) or by.get((n, "grainstorm_t1"))
     g = statistics.median(r[0] for r in gs)
-    for code in ("grainstorm", "grainstorm_t1", "grainstorm_t2", "lammps", "liggghts"):
+    g2 = statistics.median(r[0] for r in by.get((n, "grainstorm_t2"), [(float("nan"),)]))
+    for code in ("grainstorm", "grainstorm_t1", "grainstorm_t2", "lammps", "liggghts",
+                 "lammps_np2"):
         if (n, code) not in by: continue
         rs = by[(n, code)]
         rate = statistics.median(r[0] for r in rs)
         z = f"{rs[0][1]:.2f} +- {rs[0][3]:.2f}"
         ke = f"{rs[0][2]:.2f} +- {rs[0][4]:.2f}"
-        verdict = agree(gs[0], rs[0]) if code in ("lammps", "liggghts") else ""
-        print(f"| {n} | {code} | {rate:.3g} | {z} | {ke} | {g / rate:.2f} | {verdict} |")
+        verdict = agree(gs[0], rs[0]) if code in ("lammps", "liggghts", "lammps_np2") else ""
+        ratio = (g2 if code == "lammps_np2" else g) / rate
+        print(f"| {n} | {code} | {rate:.3g} | {z} | {ke} | {ratio:.2f} | {verdict} |")
 PY

@@ -10,7 +10,8 @@ namespace {
 constexpr auto kSpin = std::chrono::microseconds(50);
 }  // namespace
 
-ThreadTeam::ThreadTeam(int threads) : size_(threads < 1 ? 1 : threads) {
+ThreadTeam::ThreadTeam(int threads)
+    : size_(threads < 1 ? 1 : threads), next_(std::make_unique<std::atomic<int>[]>(size_)) {
   for (int part = 1; part < size_; ++part) workers_.emplace_back([this, part] { serve(part); });
 }
 
@@ -26,8 +27,8 @@ ThreadTeam::~ThreadTeam() {
 template <class Ready>
 void ThreadTeam::await(std::condition_variable& cv, Ready ready) {
   const auto until = std::chrono::steady_clock::now() + kSpin;
-  while (!ready()) {
-    if (std::chrono::steady_clock::now() > until) {
+  for (unsigned spins = 1; !ready(); ++spins) {
+    if (spins % 256 == 0 && std::chrono::steady_clock::now() > until) {  // the clock costs more
       std::unique_lock lock(mutex_);
       cv.wait(lock, ready);
       return;
@@ -55,7 +56,7 @@ void ThreadTeam::run(std::int64_t n, int parts, bool shared, const Work& work) {
     n_ = n;
     parts_ = parts;
     shared_ = shared;
-    next_.store(0);
+    for (int t = 0; t < size_; ++t) next_[t].store(0);
     pending_.store(size_ - 1);
     generation_.fetch_add(1);
   }
@@ -72,7 +73,13 @@ void ThreadTeam::do_share(int thread) {
     part(thread);
     return;
   }
-  for (int p = next_.fetch_add(1); p < parts_; p = next_.fetch_add(1)) part(p);
+  const int own = parts_ / size_;
+  for (int k = 0; k < size_; ++k) {  // own chunks first, then the next thread's, and so on
+    const int owner = (thread + k) % size_;
+    for (int c = next_[owner].fetch_add(1); c < own; c = next_[owner].fetch_add(1)) {
+      part(owner * own + c);
+    }
+  }
 }
 
 void ThreadTeam::serve(int thread) {

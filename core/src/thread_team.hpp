@@ -11,6 +11,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -30,8 +31,10 @@ class ThreadTeam {
   // Runs work(part, begin, end) on size() contiguous parts of [0, n), thread p on part p; returns
   // when all parts are done. Part p is always [n p / size, n (p + 1) / size).
   void parallel_for(std::int64_t n, const Work& work);
-  // The same on chunks() smaller parts, which the threads take in turn as they finish: a thread
-  // slowed down by the machine holds the others up by one chunk at most. For the big loops.
+  // The same on chunks() smaller parts. Each thread takes its own kChunksPerThread in order (so
+  // it works on the same grains, in its own cache, every time), then helps with the others'
+  // that are still waiting: a thread slowed down by the machine holds the rest up by one chunk
+  // at most. For the big loops.
   void parallel_chunks(std::int64_t n, const Work& work);
   int chunks() const { return size_ == 1 ? 1 : kChunksPerThread * size_; }
 
@@ -52,8 +55,8 @@ class ThreadTeam {
   const Work* work_ = nullptr;
   std::int64_t n_ = 0;
   int parts_ = 1;
-  bool shared_ = false;         // parts taken in turn (parallel_chunks) or one per thread
-  std::atomic<int> next_{0};    // the next part to take
+  bool shared_ = false;  // parts taken in turn (parallel_chunks) or one per thread
+  std::unique_ptr<std::atomic<int>[]> next_;  // per thread: its next own chunk to take
   std::atomic<std::uint64_t> generation_{0};
   std::atomic<int> pending_{0};
   std::atomic<bool> stopping_{false};
