@@ -184,19 +184,19 @@ void NeighborList::collect_touching(ThreadTeam& team) {
     for (auto& part : touching_) part.clear();
     return;
   }
-  team.parallel_for(static_cast<std::int64_t>(start_.size() - 1), [&](int part, std::int64_t begin,
-                                                                      std::int64_t end) {
-    std::vector<Touching>& touching = touching_[part];
-    touching.resize(static_cast<std::size_t>(start_[end] - start_[begin]));
-    std::size_t at = 0;
-    for (std::int64_t i = begin; i < end; ++i) {
-      for (std::int64_t k = start_[i]; k < start_[i + 1]; ++k) {
-        touching[at] = {id0_[i], id0_[neighbor_[k]], history_[k]};
-        at += history_[k] > 0.0;
-      }
-    }
-    touching.resize(at);
-  });
+  team.parallel_for(static_cast<std::int64_t>(start_.size() - 1),
+                    [&](int part, std::int64_t begin, std::int64_t end) {
+                      std::vector<Touching>& touching = touching_[part];
+                      touching.resize(static_cast<std::size_t>(start_[end] - start_[begin]));
+                      std::size_t at = 0;
+                      for (std::int64_t i = begin; i < end; ++i) {
+                        for (std::int64_t k = start_[i]; k < start_[i + 1]; ++k) {
+                          touching[at] = {id0_[i], id0_[neighbor_[k]], history_[k]};
+                          at += history_[k] > 0.0;
+                        }
+                      }
+                      touching.resize(at);
+                    });
 }
 
 // Files each carried contact under both of its grains' new slots (a counting sort), so the pair
@@ -374,19 +374,19 @@ void NeighborList::gather(std::int64_t active, ThreadTeam& team) {
   history_.resize(total);
   start_.resize(static_cast<std::size_t>(active + 1));
   start_[0] = 0;
-  team.parallel_for(static_cast<std::int64_t>(parts_.size()), [&](int, std::int64_t begin,
-                                                                   std::int64_t end) {
-    for (auto p = static_cast<std::size_t>(begin); p < static_cast<std::size_t>(end); ++p) {
-      const Part& part = parts_[p];
-      const auto at = static_cast<std::ptrdiff_t>(first_pair[p]);
-      std::copy(part.neighbor.begin(), part.neighbor.end(), neighbor_.begin() + at);
-      std::copy(part.image.begin(), part.image.end(), image_.begin() + at);
-      std::copy(part.history.begin(), part.history.end(), history_.begin() + at);
-      auto pairs = static_cast<std::int64_t>(first_pair[p]);
-      std::int64_t slot = first_owner[p];
-      for (const std::int64_t c : part.count) start_[++slot] = (pairs += c);
-    }
-  });
+  team.parallel_for(
+      static_cast<std::int64_t>(parts_.size()), [&](int, std::int64_t begin, std::int64_t end) {
+        for (auto p = static_cast<std::size_t>(begin); p < static_cast<std::size_t>(end); ++p) {
+          const Part& part = parts_[p];
+          const auto at = static_cast<std::ptrdiff_t>(first_pair[p]);
+          std::copy(part.neighbor.begin(), part.neighbor.end(), neighbor_.begin() + at);
+          std::copy(part.image.begin(), part.image.end(), image_.begin() + at);
+          std::copy(part.history.begin(), part.history.end(), history_.begin() + at);
+          auto pairs = static_cast<std::int64_t>(first_pair[p]);
+          std::int64_t slot = first_owner[p];
+          for (const std::int64_t c : part.count) start_[++slot] = (pairs += c);
+        }
+      });
 }
 
 void NeighborList::rebuild(GrainState& g, ThreadTeam& team) {

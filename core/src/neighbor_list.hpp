@@ -58,7 +58,7 @@ class NeighborList {
   using Floats = float __attribute__((vector_size(4 * sizeof(float))));
   using Lanes = std::int32_t __attribute__((vector_size(4 * sizeof(std::int32_t))));
   static constexpr Lanes kLaneIndex = {0, 1, 2, 3};  // 5 rows, 4 of them possibly split at a seam
-  struct Part {                           // what one thread found for its range of owners
+  struct Part {  // what one thread found for its range of owners
     std::vector<std::uint32_t> neighbor;
     std::vector<std::uint8_t> image;
     std::vector<double> history;
@@ -94,8 +94,8 @@ class NeighborList {
   // Single-precision copies for the pair search, padded by kLanes; z from the grid's bottom.
   std::vector<float> xf_, yf_, zf_, rf_;
   float reach_margin_ = 0.0f;
-  std::vector<double> x0_, y0_, z0s_;  // positions at the last build
-  std::vector<std::uint32_t> id0_;     // grain ids by slot at the last build
+  std::vector<double> x0_, y0_, z0s_;            // positions at the last build
+  std::vector<std::uint32_t> id0_;               // grain ids by slot at the last build
   std::vector<std::vector<Touching>> touching_;  // per part, in owner order
   std::vector<std::uint32_t> slot_of_id_;
   std::vector<std::int64_t> partner_start_;  // CSR by slot into partners_

@@ -49,7 +49,8 @@ void check_prerequisites(const Scene& s, std::vector<SceneProblem>& out) {
     out.push_back({"/effects/vibrating_floor", "cannot be combined with effects.splash_floor"});
   }
   if (!s.contact.clamp && s.contact.model != ContactModel::spring_dashpot) {
-    out.push_back({"/contact/clamp", "false is only for the spring-dashpot (Walton-Braun never pulls)"});
+    out.push_back(
+        {"/contact/clamp", "false is only for the spring-dashpot (Walton-Braun never pulls)"});
   }
 }
 
