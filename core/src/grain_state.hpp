@@ -53,8 +53,8 @@ struct GrainState {
   std::int64_t net_charge(std::int64_t i) const { return top[i] + bottom[i]; }
 
   // Reorders the active slots: new slot k holds what old slot order[k] held; the arrays are
-  // shared out among the team's threads. Forces are cleared, not carried: grains are reordered
-  // only between the drift and the force computation, where the forces are zero anyway.
+  // shared out among the team's threads. Forces are left alone: grains are reordered only
+  // between the drift, which clears them, and the force computation, so they are all zero.
   void permute_active(const std::vector<std::uint32_t>& order, ThreadTeam& team) {
     std::vector<std::function<void(Scratch&)>> tasks;
     for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &radius, &mass, &inv_mass}) {
@@ -67,9 +67,6 @@ struct GrainState {
     if (charged()) {
       tasks.emplace_back([this, &order](Scratch& s) { permute(top, order, s.charge); });
       tasks.emplace_back([this, &order](Scratch& s) { permute(bottom, order, s.charge); });
-    }
-    for (auto* f : {&fx, &fy, &fz}) {
-      tasks.emplace_back([f](Scratch&) { std::fill(f->begin(), f->end(), 0.0); });
     }
     scratch_.resize(static_cast<std::size_t>(team.size()));
     team.parallel_for(static_cast<std::int64_t>(tasks.size()),
