@@ -98,9 +98,45 @@ void BM_Step(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+// A kick-like pass over the arrays of `grains` grains (80 bytes each), repeated `passes` times in
+// one parallel region of a team of `threads`: with 0 passes, the region's own cost; with one
+// thread against two, how far a pass over cached (13248) or uncached (100k) data scales here.
+void BM_TeamPass(benchmark::State& state) {
+  ThreadTeam team(static_cast<int>(state.range(0)));
+  const auto passes = state.range(1);
+  const std::int64_t grains = state.range(2);
+  std::vector<std::vector<double>> a(10, std::vector<double>(grains, 1e-3));
+  const auto pass = [&a](std::int64_t begin, std::int64_t end) {
+    for (int axis = 0; axis < 3; ++axis) {
+      double* x = a[axis].data();
+      double* v = a[3 + axis].data();
+      const double* f = a[6 + axis].data();
+      const double* m = a[9].data();
+      for (std::int64_t i = begin; i < end; ++i) {
+        v[i] += 1e-3 * m[i] * f[i];
+        x[i] += 1e-3 * v[i];
+      }
+    }
+  };
+  for (auto _ : state) {
+    team.parallel_for(grains, [&](int, std::int64_t begin, std::int64_t end) {
+      for (std::int64_t p = 0; p < passes; ++p) pass(begin, end);
+    });
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * grains * passes);
+}
+
 BENCHMARK(BM_PairLoop)->Arg(828)->Arg(13248);
 BENCHMARK(BM_NeighborRebuild)->Arg(828)->Arg(13248);
 BENCHMARK(BM_Step)->Arg(828)->Arg(13248);
+BENCHMARK(BM_TeamPass)
+    ->Args({2, 0, 13248})
+    ->Args({1, 1, 13248})
+    ->Args({2, 1, 13248})
+    ->Args({1, 1, 100000})
+    ->Args({2, 1, 100000})
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace grainstorm
