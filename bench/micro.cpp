@@ -1,6 +1,7 @@
 // Google Benchmark micro-benchmarks of the core's three hot pieces, on a fluidized paper-like bed
 // (spring-dashpot, vibrating floor, 828 grains or the size given by the benchmark argument):
 // the pair loop, a neighbour-list rebuild, and one whole step. items/s = particle-steps/s.
+// BM_TeamPass times the thread team itself on a kick-like pass.
 #include <benchmark/benchmark.h>
 
 #include <numbers>
