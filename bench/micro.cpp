@@ -1,7 +1,7 @@
 // Google Benchmark micro-benchmarks of the core's three hot pieces, on a fluidized paper-like bed
 // (spring-dashpot, vibrating floor, 828 grains or the size given by the benchmark argument):
 // the pair loop, a neighbour-list rebuild, and one whole step. items/s = particle-steps/s.
-// BM_TeamPass times the thread team itself on a kick-like pass.
+// BM_TeamPass times the thread team itself on the drift's pass.
 #include <benchmark/benchmark.h>
 
 #include <numbers>
@@ -9,6 +9,7 @@
 #include "effect.hpp"
 #include "initial_state.hpp"
 #include "pair_forces.hpp"
+#include "verlet.hpp"
 #include "world.hpp"
 
 namespace grainstorm {
@@ -43,30 +44,22 @@ struct Fluidized {
       world.rebuild_needed = false;
       for (auto& e : effects) e.effect->after_rebuild(world);
     }
-    std::fill(g.fx.begin(), g.fx.end(), 0.0);
-    std::fill(g.fy.begin(), g.fy.end(), 0.0);
-    std::fill(g.fz.begin(), g.fz.end(), 0.0);
     pairs->compute(world);
     for (auto& e : effects) e.effect->add_forces(world);
   }
+  // As Simulation's step, without the effects' hooks and the guard.
   void step() {
     GrainState& g = world.grains;
     const double dt = world.dt;
-    for (std::int64_t i = 0; i < g.active; ++i) {
-      g.vx[i] += 0.5 * dt * g.fx[i] * g.inv_mass[i];
-      g.vy[i] += 0.5 * dt * g.fy[i] * g.inv_mass[i];
-      g.vz[i] += 0.5 * dt * g.fz[i] * g.inv_mass[i];
-      g.x[i] += dt * g.vx[i];
-      g.y[i] += dt * g.vy[i];
-      g.z[i] += dt * g.vz[i];
-    }
+    const double* m = g.inv_mass.data();
+    kick_drift_axis(g.x.data(), g.vx.data(), g.fx.data(), m, 0.5 * dt, dt, 0, g.active);
+    kick_drift_axis(g.y.data(), g.vy.data(), g.fy.data(), m, 0.5 * dt, dt, 0, g.active);
+    kick_drift_axis(g.z.data(), g.vz.data(), g.fz.data(), m, 0.5 * dt, dt, 0, g.active);
     world.time = static_cast<double>(++world.step) * dt;
     forces();
-    for (std::int64_t i = 0; i < g.active; ++i) {
-      g.vx[i] += 0.5 * dt * g.fx[i] * g.inv_mass[i];
-      g.vy[i] += 0.5 * dt * g.fy[i] * g.inv_mass[i];
-      g.vz[i] += 0.5 * dt * g.fz[i] * g.inv_mass[i];
-    }
+    kick_axis(g.vx.data(), g.fx.data(), m, 0.5 * dt, 0, g.active);
+    kick_axis(g.vy.data(), g.fy.data(), m, 0.5 * dt, 0, g.active);
+    kick_axis(g.vz.data(), g.fz.data(), m, 0.5 * dt, 0, g.active);
   }
   Scene scene;
   World world;
@@ -99,7 +92,7 @@ void BM_Step(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
-// A kick-like pass over the arrays of `grains` grains (80 bytes each), repeated `passes` times in
+// The drift's pass over the arrays of `grains` grains (80 bytes each), repeated `passes` times in
 // one parallel region of a team of `threads`: with 0 passes, the region's own cost; with one
 // thread against two, how far a pass over cached (13248) or uncached (100k) data scales here.
 void BM_TeamPass(benchmark::State& state) {
@@ -109,14 +102,8 @@ void BM_TeamPass(benchmark::State& state) {
   std::vector<std::vector<double>> a(10, std::vector<double>(grains, 1e-3));
   const auto pass = [&a](std::int64_t begin, std::int64_t end) {
     for (int axis = 0; axis < 3; ++axis) {
-      double* x = a[axis].data();
-      double* v = a[3 + axis].data();
-      const double* f = a[6 + axis].data();
-      const double* m = a[9].data();
-      for (std::int64_t i = begin; i < end; ++i) {
-        v[i] += 1e-3 * m[i] * f[i];
-        x[i] += 1e-3 * v[i];
-      }
+      kick_drift_axis(a[axis].data(), a[3 + axis].data(), a[6 + axis].data(), a[9].data(), 1e-3,
+                      1e-3, begin, end);
     }
   };
   for (auto _ : state) {

@@ -10,6 +10,7 @@
 #include "pair_forces.hpp"
 #include "run_averages.hpp"
 #include "stability_guard.hpp"
+#include "verlet.hpp"
 
 namespace grainstorm {
 
@@ -18,23 +19,6 @@ std::string describe_problems(const std::vector<SceneProblem>& problems) {
   std::string text = "invalid scene:";
   for (const auto& p : problems) text += " " + p.path + ": " + p.reason + ";";
   return text;
-}
-
-// The integrator's loops, one axis at a time over raw `__restrict` arrays: through the vectors
-// the compiler must assume that a store to one array changes the others, and would not vectorize.
-void kick_axis(double* __restrict v, const double* __restrict f, const double* __restrict inv_mass,
-               double half_dt, std::int64_t begin, std::int64_t end) {
-  for (std::int64_t i = begin; i < end; ++i) v[i] += half_dt * inv_mass[i] * f[i];
-}
-
-void kick_drift_axis(double* __restrict x, double* __restrict v, double* __restrict f,
-                     const double* __restrict inv_mass, double half_dt, double dt,
-                     std::int64_t begin, std::int64_t end) {
-  for (std::int64_t i = begin; i < end; ++i) {
-    v[i] += half_dt * inv_mass[i] * f[i];
-    f[i] = 0.0;
-    x[i] += dt * v[i];
-  }
 }
 
 const Scene& checked(const Scene& scene) {
