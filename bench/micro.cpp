@@ -39,8 +39,7 @@ struct Fluidized {
   }
   void forces() {
     GrainState& g = world.grains;
-    if (world.rebuild_needed || world.neighbors.stale(g, world.team)) {
-      world.neighbors.rebuild(g, world.team);
+    if (world.neighbors.update(g, world.team, world.rebuild_needed)) {
       world.rebuild_needed = false;
       for (auto& e : effects) e.effect->after_rebuild(world);
     }

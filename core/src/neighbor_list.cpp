@@ -30,32 +30,221 @@ NeighborList::NeighborList(double lx, double ly, bool periodic, double skin, dou
   }
 }
 
-bool NeighborList::stale(const GrainState& g, ThreadTeam& team) const {
+bool NeighborList::update(GrainState& g, ThreadTeam& team, bool force) {
+  if (force || stale(g, team)) {
+    rebuild(g, team);
+    return true;
+  }
+  find_stray_contacts(g);
+  return false;
+}
+
+// Up to a 32nd of the grains may stray. A stray costs a few hundred ns a step (its watch and the
+// strays near it), a rebuild about 85 ns per grain; in the peers' bed this lets a list live
+// 1.5x longer and was the fastest of 1/10, 1/16, 1/32 and 1/64 (docs/performance.md).
+bool NeighborList::stale(const GrainState& g, ThreadTeam& team) {
   if (static_cast<std::int64_t>(x0_.size()) != g.active) return true;
-  // The two largest squared displacements, per part, then over the parts.
-  std::vector<std::array<double, 2>> largest(static_cast<std::size_t>(team.chunks()), {0.0, 0.0});
+  const double limit = 0.25 * skin_ * skin_;
+  part_strays_.resize(static_cast<std::size_t>(team.chunks()));
+  part_stray_count_.resize(part_strays_.size());
   team.parallel_chunks(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
-    double first = 0.0, second = 0.0;
+    std::vector<std::uint32_t>& strays = part_strays_[part];
+    if (strays.size() < static_cast<std::size_t>(end - begin)) strays.resize(end - begin);
+    std::size_t at = 0;  // every slot written, kept if it strayed: no branch to mispredict
     for (std::int64_t i = begin; i < end; ++i) {
       const double dx = g.x[i] - x0_[i], dy = g.y[i] - y0_[i], dz = g.z[i] - z0s_[i];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 > second) {
-        second = std::min(d2, first);
-        first = std::max(d2, first);
+      strays[at] = static_cast<std::uint32_t>(i);
+      at += dx * dx + dy * dy + dz * dz > limit;
+    }
+    part_stray_count_[part] = at;
+  });
+  strays_.clear();
+  for (std::size_t p = 0; p < part_strays_.size(); ++p) {
+    const auto first = part_strays_[p].begin();
+    strays_.insert(strays_.end(), first, first + static_cast<std::ptrdiff_t>(part_stray_count_[p]));
+  }
+  return static_cast<std::int64_t>(strays_.size()) > g.active / 32;
+}
+
+// A pair missing from the list was at least r_i + r_j + skin apart at the build; unless one of
+// its grains has since moved more than half the skin, it cannot touch. So a stray is checked
+// against the grains of its watch (below) and against the other strays, which are matched by the
+// cells of where they are now.
+void NeighborList::find_stray_contacts(const GrainState& g) {
+  last_stray_contacts_.swap(stray_contacts_);
+  stray_contacts_.clear();
+  if (strays_.empty()) return;
+  is_stray_.resize(static_cast<std::size_t>(g.active), 0);
+  watch_of_.resize(static_cast<std::size_t>(g.active), -1);
+  column_head_.resize(static_cast<std::size_t>(ncx_) * ncy_, -1);
+  stray_next_.resize(strays_.size());
+  stray_cell_.resize(strays_.size());
+  for (std::size_t k = 0; k < strays_.size(); ++k) {  // each column's strays, in a linked list
+    const std::uint32_t s = strays_[k];
+    is_stray_[s] = 1;
+    const auto& c = stray_cell_[k] =
+        cell_at(g.x[s] - box_shift(g.x[s], lx_), g.y[s] - box_shift(g.y[s], ly_), g.z[s]);
+    const auto column = static_cast<std::size_t>(c[1]) * ncx_ + c[0];
+    stray_next_[k] = std::exchange(column_head_[column], static_cast<std::int32_t>(k));
+  }
+  for (std::size_t k = 0; k < strays_.size(); ++k) {
+    const std::uint32_t s = strays_[k];
+    const Watch* w = watch_of_[s] < 0 ? nullptr : &watches_[watch_of_[s]];
+    const double dx = w ? g.x[s] - w->x : 0.0, dy = w ? g.y[s] - w->y : 0.0;
+    const double dz = w ? g.z[s] - w->z : 0.0;
+    if (!w || dx * dx + dy * dy + dz * dz > 0.25 * skin_ * skin_) watch(g, k);
+    check_watch(g, s);
+    check_strays(g, k);
+  }
+  for (std::size_t k = 0; k < strays_.size(); ++k) {
+    column_head_[static_cast<std::size_t>(stray_cell_[k][1]) * ncx_ + stray_cell_[k][0]] = -1;
+    is_stray_[strays_[k]] = 0;
+  }
+  std::sort(stray_contacts_.begin(), stray_contacts_.end(),
+            [](const StrayContact& p, const StrayContact& q) {
+              return std::pair{p.i, p.j} < std::pair{q.i, q.j};
+            });
+}
+
+// A stray's watch: the grains that were, at the build, within r_i + r_j + skin of where the stray
+// is now. Until it moves another half skin, any grain that has not strayed and that it touches
+// is among them (the cells around it hold them all, the cells being a cutoff wide).
+void NeighborList::watch(const GrainState& g, std::size_t k) {
+  const std::uint32_t s = strays_[k];
+  if (watch_of_[s] < 0) {
+    watch_of_[s] = static_cast<std::int32_t>(watches_used_++);
+    if (watches_.size() < watches_used_) watches_.resize(watches_used_);
+  }
+  Watch& w = watches_[watch_of_[s]];
+  w = {g.x[s], g.y[s], g.z[s], std::move(w.near)};
+  w.near.clear();
+  const double xs = g.x[s] - box_shift(g.x[s], lx_), ys = g.y[s] - box_shift(g.y[s], ly_);
+  const double zs = g.z[s], rs = g.radius[s] + skin_;
+  around(stray_cell_[k], [&](int cx, int cy, int cz_lo, int cz_hi) {
+    const std::int64_t column = (std::int64_t{cy} * ncx_ + cx) * ncz_;
+    const int lo = std::max(cz_lo, 0), hi = std::min(cz_hi, ncz_ - 1);
+    if (lo > hi) return;
+    for (std::int64_t j = cell_start_[column + lo]; j < cell_start_[column + hi + 1]; ++j) {
+      double dx = x0_[j] - xs, dy = y0_[j] - ys;
+      dx += nearest_image(dx, lx_);
+      dy += nearest_image(dy, ly_);
+      const double dz = z0s_[j] - zs, reach = rs + g.radius[j];
+      if (dx * dx + dy * dy + dz * dz < reach * reach && j != s) {
+        w.near.push_back(static_cast<std::uint32_t>(j));
       }
     }
-    largest[part] = {first, second};
   });
-  double first = 0.0, second = 0.0;
-  for (const auto& [a, b] : largest) {
-    for (const double d2 : {a, b}) {
-      if (d2 > second) {
-        second = std::min(d2, first);
-        first = std::max(d2, first);
-      }
+}
+
+// The stray is taken into the box by a whole number of box widths (exactly), like the positions
+// at the last build; the grains that have not strayed lie within half a box of it then, after one
+// width's shift at most.
+void NeighborList::check_watch(const GrainState& g, std::uint32_t s) {
+  const double box_x = box_shift(g.x[s], lx_), box_y = box_shift(g.y[s], ly_);
+  const double xs = g.x[s] - box_x, ys = g.y[s] - box_y, zs = g.z[s], rs = g.radius[s];
+  for (const std::uint32_t j : watches_[watch_of_[s]].near) {
+    const double shift_x = nearest_image(g.x[j] - xs, lx_) + box_x;
+    const double shift_y = nearest_image(g.y[j] - ys, ly_) + box_y;
+    const double dx = g.x[j] + shift_x - g.x[s], dy = g.y[j] + shift_y - g.y[s], dz = g.z[j] - zs;
+    const double reach = rs + g.radius[j];
+    if (dx * dx + dy * dy + dz * dz < reach * reach && !is_stray_[j]) {
+      add_stray_contact(s, j, shift_x, shift_y);
     }
   }
-  return std::sqrt(first) + std::sqrt(second) > skin_;
+}
+
+// The strays in the cells around this one's, each pair once.
+void NeighborList::check_strays(const GrainState& g, std::size_t k) {
+  const std::uint32_t s = strays_[k];
+  around(stray_cell_[k], [&](int cx, int cy, int cz_lo, int cz_hi) {
+    const auto column = static_cast<std::size_t>(cy) * ncx_ + cx;
+    for (std::int32_t other = column_head_[column]; other >= 0; other = stray_next_[other]) {
+      const std::uint32_t j = strays_[other];
+      const int layer = stray_cell_[other][2];
+      if (j <= s || layer < cz_lo || layer > cz_hi) continue;
+      const double dx0 = g.x[j] - g.x[s], dy0 = g.y[j] - g.y[s];
+      const double shift_x = periodic_ ? -lx_ * std::nearbyint(dx0 / lx_) : 0.0;
+      const double shift_y = periodic_ ? -ly_ * std::nearbyint(dy0 / ly_) : 0.0;
+      const double dx = g.x[j] + shift_x - g.x[s], dy = g.y[j] + shift_y - g.y[s];
+      const double dz = g.z[j] - g.z[s], reach = g.radius[s] + g.radius[j];
+      if (dx * dx + dy * dy + dz * dz < reach * reach) add_stray_contact(s, j, shift_x, shift_y);
+    }
+  });
+}
+
+// The periodic shift that brings a separation of less than a box and a half within half a box.
+double NeighborList::nearest_image(double d, double l) const {
+  return !periodic_ ? 0.0 : d > 0.5 * l ? -l : d < -0.5 * l ? l : 0.0;
+}
+
+// Whole box widths between a coordinate and the box (0 in a walled box).
+double NeighborList::box_shift(double x, double l) const {
+  return periodic_ ? l * std::floor(x / l) : 0.0;
+}
+
+// The cell of a position in the box; the layer is not clamped to the grid's.
+std::array<int, 3> NeighborList::cell_at(double x, double y, double z) const {
+  const int cx = std::clamp(static_cast<int>(x / wx_), 0, ncx_ - 1);
+  const int cy = std::clamp(static_cast<int>(y / wy_), 0, ncy_ - 1);
+  const double cz = std::floor((z - z0_) / wz_);
+  return {cx, cy, static_cast<int>(std::clamp(cz, -kFarLayer, kFarLayer))};
+}
+
+// Calls visit(cx, cy, cz_lo, cz_hi) for each column of cells next to `cell` (itself included),
+// once each also where a narrow periodic box has fewer than three columns across; cz_lo and
+// cz_hi are grid layers, not clamped to the grid.
+template <class Visit>
+void NeighborList::around(const std::array<int, 3>& cell, Visit&& visit) const {
+  const auto near = [&](int c, int n, std::array<int, 3>& out) {
+    int count = 0;
+    for (int d = -1; d <= 1; ++d) {
+      int k = c + d;
+      if (k < 0 || k >= n) {
+        if (!periodic_) continue;
+        k = (k + n) % n;
+      }
+      if (std::find(out.begin(), out.begin() + count, k) == out.begin() + count) out[count++] = k;
+    }
+    return count;
+  };
+  std::array<int, 3> xs{}, ys{};
+  const int nx = near(cell[0], ncx_, xs), ny = near(cell[1], ncy_, ys);
+  for (int b = 0; b < ny; ++b) {
+    for (int a = 0; a < nx; ++a) visit(xs[a], ys[b], cell[2] - 1, cell[2] + 1);
+  }
+}
+
+// A touching pair (a, b) separated by x[b] + shift_x - x[a], unless the list has it.
+void NeighborList::add_stray_contact(std::uint32_t a, std::uint32_t b, double shift_x,
+                                     double shift_y) {
+  if (listed(a, b, shift_x, shift_y)) return;
+  if (a > b) {
+    std::swap(a, b);
+    shift_x = -shift_x;
+    shift_y = -shift_y;
+  }
+  const auto last = std::lower_bound(
+      last_stray_contacts_.begin(), last_stray_contacts_.end(), std::pair{a, b},
+      [](const StrayContact& c, const std::pair<std::uint32_t, std::uint32_t>& key) {
+        return std::pair{c.i, c.j} < key;
+      });
+  const bool touched = last != last_stray_contacts_.end() && last->i == a && last->j == b;
+  stray_contacts_.push_back({a, b, shift_x, shift_y, touched ? last->history : 0.0});
+}
+
+// Whether the list pairs a with b through this image (from a's row, or the mirror from b's).
+bool NeighborList::listed(std::uint32_t a, std::uint32_t b, double shift_x, double shift_y) const {
+  for (std::int64_t k = start_[a]; k < start_[a + 1]; ++k) {
+    if (neighbor_[k] == b && image_dx_[image_[k]] == shift_x && image_dy_[image_[k]] == shift_y) {
+      return true;
+    }
+  }
+  for (std::int64_t k = start_[b]; k < start_[b + 1]; ++k) {
+    if (neighbor_[k] == a && image_dx_[image_[k]] == -shift_x && image_dy_[image_[k]] == -shift_y) {
+      return true;
+    }
+  }
+  return false;
 }
 
 void NeighborList::wrap(GrainState& g, ThreadTeam& team) const {
@@ -197,6 +386,13 @@ void NeighborList::collect_touching(ThreadTeam& team) {
                       }
                       touching.resize(at);
                     });
+  for (const StrayContact& c : stray_contacts_) {
+    if (c.history > 0.0) touching_[0].push_back({id0_[c.i], id0_[c.j], c.history});
+  }
+  stray_contacts_.clear();
+  strays_.clear();
+  watch_of_.assign(watch_of_.size(), -1);
+  watches_used_ = 0;
 }
 
 // Files each carried contact under both of its grains' new slots (a counting sort), so the pair

@@ -4,6 +4,11 @@
 // pairs are found with a half stencil: the own cell plus 13 forward neighbours (scanned as
 // columns of contiguous slots), each with its periodic image known from the wrap, so no pair is
 // tested twice and no rounding is needed.
+// Between rebuilds, a grain that has moved more than half the skin (a stray) may touch a grain
+// the list does not pair it with; the strays' contacts outside the list are found afresh every
+// step with the cell list, until so many grains have strayed that a rebuild is cheaper. A bed's
+// fastest grains then no longer set the rebuild rate, and a bigger bed, with faster outliers, is
+// not rebuilt more often.
 // Periodic in x and y when asked: positions are wrapped only at a rebuild and each pair keeps its
 // image, so between rebuilds a pair straddling the seam is the same pair with the same history.
 #pragma once
@@ -21,11 +26,16 @@ class NeighborList {
  public:
   NeighborList(double lx, double ly, bool periodic, double skin, double max_diameter);
 
-  // True when some pair may have come closer than the skin covers since the last build: the two
-  // largest displacements together exceed the skin (no pair can close by more than that sum).
-  bool stale(const GrainState& g, ThreadTeam& team) const;
+  // Rebuilds the list when asked to (`force`) or when it is stale, else finds the strays'
+  // contacts; true when it rebuilt.
+  bool update(GrainState& g, ThreadTeam& team, bool force);
+  // Records the strays; true when more than a 32nd of the grains have strayed, or the grains
+  // are not those of the last build.
+  bool stale(const GrainState& g, ThreadTeam& team);
+  // The touching pairs of a stray that the list lacks, into stray_contacts_, with their history.
+  void find_stray_contacts(const GrainState& g);
   // Wraps positions (if periodic), reorders grains into cell order, rebuilds the list and
-  // carries the contact history over by grain id.
+  // carries the contact history over by grain id (the stray contacts' too).
   void rebuild(GrainState& g, ThreadTeam& team);
 
   std::int64_t pairs() const { return static_cast<std::int64_t>(neighbor_.size()); }
@@ -38,6 +48,14 @@ class NeighborList {
   std::vector<double> history_;      // per pair, aligned with neighbor_
   double image_dx_[9] = {};
   double image_dy_[9] = {};
+
+  // A touching pair that is not in the list, by slot; the pair loop adds it after the list's.
+  struct StrayContact {
+    std::uint32_t i, j;       // i < j
+    double shift_x, shift_y;  // j's periodic image: the separation is x[j] + shift_x - x[i]
+    double history;
+  };
+  std::vector<StrayContact> stray_contacts_;  // ordered by (i, j)
 
  private:
   struct Touching {  // a contact of the last list, by grain id
@@ -79,6 +97,18 @@ class NeighborList {
   void find_pairs(std::int64_t begin, std::int64_t end, Part& part) const;
   void carry_history(std::int64_t begin, std::int64_t end, Part& part) const;
   void gather(std::int64_t active, ThreadTeam& team);
+  // Stray contacts: the cells around a position, the candidates in them, and the list's own pairs.
+  static constexpr double kFarLayer = 1e6;  // layers further out are one (keeps int in range)
+  void watch(const GrainState& g, std::size_t k);
+  void check_watch(const GrainState& g, std::uint32_t s);
+  void check_strays(const GrainState& g, std::size_t k);
+  double nearest_image(double d, double l) const;
+  double box_shift(double x, double l) const;
+  std::array<int, 3> cell_at(double x, double y, double z) const;
+  template <class Visit>
+  void around(const std::array<int, 3>& cell, Visit&& visit) const;
+  void add_stray_contact(std::uint32_t a, std::uint32_t b, double shift_x, double shift_y);
+  bool listed(std::uint32_t a, std::uint32_t b, double shift_x, double shift_y) const;
 
   double lx_, ly_;
   bool periodic_;
@@ -102,6 +132,22 @@ class NeighborList {
   std::vector<std::int64_t> partner_fill_;
   std::vector<Partner> partners_;
   std::vector<Part> parts_;
+  std::vector<std::vector<std::uint32_t>> part_strays_;  // per chunk, ascending slots
+  std::vector<std::size_t> part_stray_count_;
+  std::vector<std::uint32_t> strays_;   // ascending slots
+  std::vector<std::uint8_t> is_stray_;  // by slot
+  // The strays by column of cells, where they are now: linked lists of indices into strays_.
+  std::vector<std::int32_t> column_head_;  // -1: none
+  std::vector<std::int32_t> stray_next_;
+  std::vector<std::array<int, 3>> stray_cell_;     // by index into strays_
+  std::vector<StrayContact> last_stray_contacts_;  // the step before's, for their history
+  struct Watch {
+    double x, y, z;                   // where the stray was when its watch was made
+    std::vector<std::uint32_t> near;  // slots
+  };
+  std::vector<Watch> watches_;  // [0, watches_used_) in use since the last build
+  std::size_t watches_used_ = 0;
+  std::vector<std::int32_t> watch_of_;  // by slot: index into watches_, or -1
   // Every cell's forward neighbours, recomputed only when the grid's shape changes.
   std::vector<std::array<Stencil, kMaxStencils>> stencils_;
   std::vector<std::uint8_t> stencil_count_;

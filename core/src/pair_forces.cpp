@@ -95,6 +95,7 @@ class PairKernel final : public PairForces {
     if (w.team.size() == 1) {
       DirectSink sink{w, w.max_overlap};
       loop(w, 0, g.active, sink);
+      stray_loop(w, sink);
       w.max_overlap = sink.max_overlap;
       w.counters.collisions += sink.collisions;
       return;
@@ -106,6 +107,10 @@ class PairKernel final : public PairForces {
       loop(w, begin, end, sink);
     });
     merge(w);
+    DirectSink sink{w, w.max_overlap};
+    stray_loop(w, sink);
+    w.max_overlap = sink.max_overlap;
+    w.counters.collisions += sink.collisions;
   }
 
   double elastic_energy(const World& w) const override {
@@ -122,6 +127,12 @@ class PairKernel final : public PairForces {
         if (delta > 0.0) energy += law_.energy(delta, nl.history_[k]);
       }
     }
+    for (const NeighborList::StrayContact& c : nl.stray_contacts_) {
+      const double dx = g.x[c.j] + c.shift_x - g.x[c.i], dy = g.y[c.j] + c.shift_y - g.y[c.i];
+      const double dz = g.z[c.j] - g.z[c.i];
+      const double delta = g.radius[c.i] + g.radius[c.j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (delta > 0.0) energy += law_.energy(delta, c.history);
+    }
     return energy;
   }
 
@@ -129,14 +140,10 @@ class PairKernel final : public PairForces {
   // The pairs owned by slots [begin, end).
   template <class Sink>
   void loop(World& w, std::int64_t begin, std::int64_t end, Sink& sink) const {
-    GrainState& g = w.grains;
     NeighborList& nl = w.neighbors;
-    const double* x = g.x.data();
-    const double* y = g.y.data();
-    const double* z = g.z.data();
-    const double* r = g.radius.data();
-    double max_overlap = sink.max_overlap;
-    std::int64_t collisions = 0;
+    const Grains g(w.grains);
+    const double *x = g.x, *y = g.y, *z = g.z;
+    Tally tally{sink.max_overlap};
     for (std::int64_t i = begin; i < end; ++i) {
       double fxi = 0.0, fyi = 0.0, fzi = 0.0;
       for (std::int64_t k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
@@ -144,42 +151,84 @@ class PairKernel final : public PairForces {
         const double dx = x[j] + nl.image_dx_[nl.image_[k]] - x[i];
         const double dy = y[j] + nl.image_dy_[nl.image_[k]] - y[i];
         const double dz = z[j] - z[i];
-        const double reach = r[i] + r[j];
-        const double dist2 = dx * dx + dy * dy + dz * dz;
-        double& history = nl.history_[k];
-        if (dist2 >= reach * reach) {
-          if (history != 0.0) history = 0.0;  // most pairs stay apart: spare the store
-          continue;
-        }
-        const double dist = std::sqrt(dist2);
-        // Coincident centres have no direction: push along z rather than divide by zero.
-        const double inv = dist > 0.0 ? 1.0 / dist : 0.0;
-        const double nx = dx * inv, ny = dy * inv, nz = dist > 0.0 ? dz * inv : 1.0;
-        const double delta = reach - dist;
-        const double approach =
-            (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny + (g.vz[i] - g.vz[j]) * nz;
-        double m_red = 0.0;
-        if constexpr (Law::kNeedsMass) m_red = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
-        const bool onset = history <= 0.0;
-        const double f = law_.force(delta, approach, m_red, history);
-        max_overlap = std::max(max_overlap, delta);
-        fxi -= f * nx;
-        fyi -= f * ny;
-        fzi -= f * nz;
-        sink.add(j, f * nx, f * ny, f * nz);
-        if (onset) {
-          ++collisions;
-          if constexpr (Charge::kEnabled) {
-            const bool j_above = z[j] > z[i];
-            sink.template collide<Charge>(j_above ? j : i, j_above ? i : j);
-          }
-        }
-        if constexpr (kCountContacts) sink.touch(i, j);
+        Push p;
+        if (!push(g, i, j, dx, dy, dz, nl.history_[k], tally, sink, p)) continue;
+        fxi -= p.fx;
+        fyi -= p.fy;
+        fzi -= p.fz;
+        sink.add(j, p.fx, p.fy, p.fz);
       }
       sink.add(i, fxi, fyi, fzi);
     }
-    sink.max_overlap = max_overlap;
-    sink.collisions += collisions;
+    sink.max_overlap = tally.max_overlap;
+    sink.collisions += tally.collisions;
+  }
+
+  // The strays' contacts outside the list, after it: on one thread, in their order.
+  void stray_loop(World& w, DirectSink& sink) const {
+    const Grains g(w.grains);
+    Tally tally{sink.max_overlap};
+    for (NeighborList::StrayContact& c : w.neighbors.stray_contacts_) {
+      const double dx = g.x[c.j] + c.shift_x - g.x[c.i], dy = g.y[c.j] + c.shift_y - g.y[c.i];
+      const double dz = g.z[c.j] - g.z[c.i];
+      Push p;
+      if (!push(g, c.i, c.j, dx, dy, dz, c.history, tally, sink, p)) continue;
+      sink.add(c.i, -p.fx, -p.fy, -p.fz);
+      sink.add(c.j, p.fx, p.fy, p.fz);
+    }
+    sink.max_overlap = tally.max_overlap;
+    sink.collisions += tally.collisions;
+  }
+
+  // The arrays the pair force reads, fetched once: the loops' stores into the forces could
+  // otherwise alias the vectors' own pointers, which would then be reloaded for every pair.
+  struct Grains {
+    explicit Grains(const GrainState& g)
+        : x(g.x.data()), y(g.y.data()), z(g.z.data()), r(g.radius.data()), vx(g.vx.data()),
+          vy(g.vy.data()), vz(g.vz.data()), m(g.mass.data()) {}
+    const double *x, *y, *z, *r, *vx, *vy, *vz, *m;
+  };
+  struct Tally {
+    double max_overlap;
+    std::int64_t collisions = 0;
+  };
+  struct Push {  // on j, from i
+    double fx, fy, fz;
+  };
+
+  // The force between grains i and j separated by (dx, dy, dz) (j minus i), if they touch; the
+  // contact's history, the collision at its onset and the contact counts are kept up here.
+  template <class Sink>
+  bool push(const Grains& g, std::int64_t i, std::int64_t j, double dx, double dy, double dz,
+            double& history, Tally& tally, Sink& sink, Push& out) const {
+    const double reach = g.r[i] + g.r[j];
+    const double dist2 = dx * dx + dy * dy + dz * dz;
+    if (dist2 >= reach * reach) {
+      if (history != 0.0) history = 0.0;  // most pairs stay apart: spare the store
+      return false;
+    }
+    const double dist = std::sqrt(dist2);
+    // Coincident centres have no direction: push along z rather than divide by zero.
+    const double inv = dist > 0.0 ? 1.0 / dist : 0.0;
+    const double nx = dx * inv, ny = dy * inv, nz = dist > 0.0 ? dz * inv : 1.0;
+    const double delta = reach - dist;
+    const double approach =
+        (g.vx[i] - g.vx[j]) * nx + (g.vy[i] - g.vy[j]) * ny + (g.vz[i] - g.vz[j]) * nz;
+    double m_red = 0.0;
+    if constexpr (Law::kNeedsMass) m_red = g.m[i] * g.m[j] / (g.m[i] + g.m[j]);
+    const bool onset = history <= 0.0;
+    const double f = law_.force(delta, approach, m_red, history);
+    tally.max_overlap = std::max(tally.max_overlap, delta);
+    out = {f * nx, f * ny, f * nz};
+    if (onset) {
+      ++tally.collisions;
+      if constexpr (Charge::kEnabled) {
+        const bool j_above = g.z[j] > g.z[i];
+        sink.template collide<Charge>(j_above ? j : i, j_above ? i : j);
+      }
+    }
+    if constexpr (kCountContacts) sink.touch(i, j);
+    return true;
   }
 
   // The spilled contributions, in thread order: deterministic for a fixed thread count.

@@ -33,7 +33,7 @@ struct WorstOverlap {
   double ratio() const { return overlap / bound; }
 };
 
-// Grain pairs, over the current neighbour list (only on the failure path).
+// Grain pairs, over the current neighbour list and stray contacts (only on the failure path).
 WorstOverlap worst_pair(const World& w) {
   const GrainState& g = w.grains;
   const NeighborList& nl = w.neighbors;
@@ -49,6 +49,13 @@ WorstOverlap worst_pair(const World& w) {
                            std::min(g.radius[i], g.radius[j]), i, j};
       if (c.ratio() > worst.ratio()) worst = c;
     }
+  }
+  for (const NeighborList::StrayContact& p : nl.stray_contacts_) {
+    const double dx = g.x[p.j] + p.shift_x - g.x[p.i], dy = g.y[p.j] + p.shift_y - g.y[p.i];
+    const double dz = g.z[p.j] - g.z[p.i];
+    const WorstOverlap c{g.radius[p.i] + g.radius[p.j] - std::sqrt(dx * dx + dy * dy + dz * dz),
+                         std::min(g.radius[p.i], g.radius[p.j]), p.i, p.j};
+    if (c.ratio() > worst.ratio()) worst = c;
   }
   return worst;
 }

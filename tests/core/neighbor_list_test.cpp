@@ -1,4 +1,5 @@
-// The Verlet list holds every pair within r_i + r_j + skin exactly once, periodic or walled.
+// The Verlet list holds every pair within r_i + r_j + skin exactly once, periodic or walled, and
+// with the stray contacts every touching pair once after the grains move.
 #include "neighbor_list.hpp"
 
 #include <gtest/gtest.h>
@@ -97,19 +98,111 @@ TEST(NeighborList, SortsGrainsIntoCellOrder) {
   EXPECT_EQ(ids.size(), 300u) << "a permutation: every grain once";
 }
 
-TEST(NeighborList, StaleOnlyWhenTwoDisplacementsExceedTheSkin) {
-  GrainState g = random_grains(50, 8.0, 8.0, 5.0, 9);
+TEST(NeighborList, StaleOnlyWhenMoreThanA32ndHaveStrayed) {
+  GrainState g = random_grains(64, 8.0, 8.0, 5.0, 9);
   NeighborList nl(8.0, 8.0, true, 0.3, 1.2);
   ThreadTeam team(1);
   nl.rebuild(g, team);
   EXPECT_FALSE(nl.stale(g, team));
-  // No pair can close by more than the sum of the two largest displacements.
-  g.x[7] += 0.29;
+  g.x[0] += 0.16;  // two strays (moved more than skin/2): not yet
+  g.z[1] -= 3.0;
+  g.y[2] += 0.149;  // and one within skin/2
   EXPECT_FALSE(nl.stale(g, team));
-  g.y[8] += 0.009;
-  EXPECT_FALSE(nl.stale(g, team));
-  g.y[8] += 0.002;
+  g.y[2] += 0.002;
   EXPECT_TRUE(nl.stale(g, team));
+  g.active = 63;
+  nl.rebuild(g, team);
+  g.active = 64;
+  EXPECT_TRUE(nl.stale(g, team)) << "not the grains of the last build";
+}
+
+// The touching pairs: those of the list that touch, and the stray contacts.
+std::multiset<std::pair<int, int>> touching(const GrainState& g, const NeighborList& nl) {
+  std::multiset<std::pair<int, int>> pairs;
+  for (int i = 0; i < g.active; ++i) {
+    for (auto k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
+      const int j = static_cast<int>(nl.neighbor_[k]);
+      const double dx = g.x[j] + nl.image_dx_[nl.image_[k]] - g.x[i];
+      const double dy = g.y[j] + nl.image_dy_[nl.image_[k]] - g.y[i];
+      const double dz = g.z[j] - g.z[i], reach = g.radius[i] + g.radius[j];
+      if (dx * dx + dy * dy + dz * dz < reach * reach)
+        pairs.insert({std::min(i, j), std::max(i, j)});
+    }
+  }
+  for (const auto& c : nl.stray_contacts_) pairs.insert({int(c.i), int(c.j)});
+  return pairs;
+}
+
+// Dense random grains, each moved up to skin/2 and a 32nd of them further, in four rounds of up
+// to 0.4 d each (across cells and seams; their watches renewed or not): after each round the list
+// and the stray contacts hold every touching pair exactly once.
+void expect_strays_covered(bool periodic, double lx, double ly) {
+  const double skin = 0.3;
+  GrainState g = random_grains(640, lx, ly, 6.0, 11);
+  NeighborList nl(lx, ly, periodic, skin, 1.2);
+  ThreadTeam team(1);
+  nl.rebuild(g, team);
+  Rng rng(12);
+  std::int64_t stray_contacts = 0;
+  for (int round = 0; round < 4; ++round) {
+    for (int i = 0; i < g.active; ++i) {
+      const bool strays = g.id[i] % 32 == 3;
+      const double step = strays ? 0.4 : round == 0 ? 0.5 * skin / std::sqrt(3.0) : 0.0;
+      g.x[i] += rng.uniform(-step, step);
+      g.y[i] += rng.uniform(-step, step);
+      g.z[i] += rng.uniform(-step, step);
+      if (!periodic) {
+        g.x[i] = std::clamp(g.x[i], 0.0, lx - 1e-9);
+        g.y[i] = std::clamp(g.y[i], 0.0, ly - 1e-9);
+      }
+    }
+    ASSERT_FALSE(nl.stale(g, team));
+    nl.find_stray_contacts(g);
+    stray_contacts += static_cast<std::int64_t>(nl.stray_contacts_.size());
+    const auto found = touching(g, nl);
+    const auto expected = brute_force(g, lx, ly, periodic, 0.0);
+    EXPECT_EQ(found.size(), expected.size()) << "each pair once, round " << round;
+    const std::set<std::pair<int, int>> unique(found.begin(), found.end());
+    EXPECT_EQ(unique, expected) << "round " << round;
+  }
+  EXPECT_GT(stray_contacts, 20);
+}
+
+TEST(NeighborList, StrayContactsCompleteThePeriodicList) {
+  expect_strays_covered(true, 8.0, 8.0);
+}
+TEST(NeighborList, StrayContactsCompleteANarrowPeriodicList) {
+  expect_strays_covered(true, 3.2, 5.0);
+}
+TEST(NeighborList, StrayContactsCompleteTheWalledList) {
+  expect_strays_covered(false, 8.0, 8.0);
+}
+
+// A stray contact keeps its history from step to step, and a rebuild carries it into the list.
+TEST(NeighborList, StrayContactsKeepTheirHistory) {
+  GrainState g = random_grains(2, 8.0, 8.0, 5.0, 1);
+  for (int i = 0; i < 2; ++i) g.set_diameter(i, 1.0);
+  g.x = {1.0, 4.0};
+  g.y = {1.0, 1.0};
+  g.z = {1.0, 1.0};
+  NeighborList nl(8.0, 8.0, true, 0.3, 1.2);
+  ThreadTeam team(1);
+  nl.rebuild(g, team);
+  ASSERT_EQ(nl.pairs(), 0);
+  const auto grain = [&](std::uint32_t id) { return g.id[0] == id ? 0 : 1; };
+  g.x[grain(1)] = 1.95;  // grain 1 strays into contact with grain 0
+  nl.stale(g, team);
+  nl.find_stray_contacts(g);
+  ASSERT_EQ(nl.stray_contacts_.size(), 1u);
+  nl.stray_contacts_[0].history = 0.05;  // as the pair loop records the overlap
+  nl.stale(g, team);
+  nl.find_stray_contacts(g);
+  ASSERT_EQ(nl.stray_contacts_.size(), 1u);
+  EXPECT_EQ(nl.stray_contacts_[0].history, 0.05);
+  nl.rebuild(g, team);
+  EXPECT_TRUE(nl.stray_contacts_.empty());
+  ASSERT_EQ(nl.pairs(), 1);
+  EXPECT_EQ(nl.history_[0], 0.05);
 }
 
 TEST(NeighborList, WrapsPositionsIntoTheBox) {

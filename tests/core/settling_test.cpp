@@ -2,8 +2,8 @@
 // 1 % d once at rest, and no energy gain.
 //
 // The largest overlap sits on a few force-chain contacts and falls slower than 1/K: measured at
-// rest, K1 = 2000 (the default) gives 2.7 % d, 6000 gives 1.4 %, 10000 gives 0.8 %, 16000 gives
-// 0.54 %. A 20-layer bed therefore needs K1 >= 10000 for the 1 % bound (docs/model.md).
+// rest, K1 = 2000 (the default) gives 2.7 % d, 6000 gives 1.4 %, 10000 gives 0.73-1.03 % over
+// seeds 1-5, 14000 gives 0.51-0.71 %. So the 1 % bound is tested at 14000 (docs/model.md).
 #include <gtest/gtest.h>
 
 #include "test_scenes.hpp"
@@ -15,7 +15,7 @@ TEST(Settling, TwentyLayerBedSettlesWithSmallOverlap) {
   Scene s;
   s.grains.count = 20 * 62;
   s.effects.gravity = Gravity{};
-  s.contact.stiffness = 10000.0;
+  s.contact.stiffness = 14000.0;
   s.run.steps = 70000;
   s.output.every = 1000;
   Simulation sim(s);
