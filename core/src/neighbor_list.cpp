@@ -35,13 +35,14 @@ bool NeighborList::update(GrainState& g, ThreadTeam& team, bool force) {
     rebuild(g, team);
     return true;
   }
-  find_stray_contacts(g);
+  find_stray_contacts(g, team);
   return false;
 }
 
-// Up to a 32nd of the grains may stray. A stray costs a few hundred ns a step (its watch and the
-// strays near it), a rebuild about 85 ns per grain; in the peers' bed this lets a list live
-// 1.5x longer and was the fastest of 1/10, 1/16, 1/32 and 1/64 (docs/performance.md).
+// Up to a 32nd of the grains may stray, none further than the skin. A stray costs a few hundred ns
+// a step (its watch and the strays near it), a rebuild about 85 ns per grain; in the peers' bed
+// this lets a list live 1.6-2x longer and was the fastest of 1/10, 1/16, 1/32 and 1/64
+// (docs/performance.md).
 bool NeighborList::stale(const GrainState& g, ThreadTeam& team) {
   if (static_cast<std::int64_t>(x0_.size()) != g.active) return true;
   const double limit = 0.25 * skin_ * skin_;
@@ -63,14 +64,21 @@ bool NeighborList::stale(const GrainState& g, ThreadTeam& team) {
     const auto first = part_strays_[p].begin();
     strays_.insert(strays_.end(), first, first + static_cast<std::ptrdiff_t>(part_stray_count_[p]));
   }
-  return static_cast<std::int64_t>(strays_.size()) > g.active / 32;
+  // Nor may any grain move more than the skin (effects prune by it, as the walls do): in the
+  // peers' bed that rule alone would allow lists as long.
+  double farthest = 0.0;
+  for (const std::uint32_t i : strays_) {
+    const double dx = g.x[i] - x0_[i], dy = g.y[i] - y0_[i], dz = g.z[i] - z0s_[i];
+    farthest = std::max(farthest, dx * dx + dy * dy + dz * dz);
+  }
+  return static_cast<std::int64_t>(strays_.size()) > g.active / 32 || farthest > skin_ * skin_;
 }
 
 // A pair missing from the list was at least r_i + r_j + skin apart at the build; unless one of
 // its grains has since moved more than half the skin, it cannot touch. So a stray is checked
 // against the grains of its watch (below) and against the other strays, which are matched by the
 // cells of where they are now.
-void NeighborList::find_stray_contacts(const GrainState& g) {
+void NeighborList::find_stray_contacts(const GrainState& g, ThreadTeam& team) {
   last_stray_contacts_.swap(stray_contacts_);
   stray_contacts_.clear();
   if (strays_.empty()) return;
@@ -87,14 +95,36 @@ void NeighborList::find_stray_contacts(const GrainState& g) {
     const auto column = static_cast<std::size_t>(c[1]) * ncx_ + c[0];
     stray_next_[k] = std::exchange(column_head_[column], static_cast<std::int32_t>(k));
   }
-  for (std::size_t k = 0; k < strays_.size(); ++k) {
-    const std::uint32_t s = strays_[k];
-    const Watch* w = watch_of_[s] < 0 ? nullptr : &watches_[watch_of_[s]];
-    const double dx = w ? g.x[s] - w->x : 0.0, dy = w ? g.y[s] - w->y : 0.0;
-    const double dz = w ? g.z[s] - w->z : 0.0;
-    if (!w || dx * dx + dy * dy + dz * dz > 0.25 * skin_ * skin_) watch(g, k);
-    check_watch(g, s);
-    check_strays(g, k);
+  for (const std::uint32_t s : strays_) {  // a watch for each new stray, made below
+    if (watch_of_[s] < 0) watch_of_[s] = static_cast<std::int32_t>(watches_used_++);
+  }
+  if (watches_.size() < watches_used_) watches_.resize(watches_used_);
+  // Each stray's contacts depend on nothing but the positions, so the team shares the strays
+  // out (once there are enough to pay for it) and sorting makes the result the same for any split.
+  const auto strays = static_cast<std::int64_t>(strays_.size());
+  part_stray_contacts_.resize(static_cast<std::size_t>(team.chunks()));
+  const auto find = [&](int part, std::int64_t begin, std::int64_t end) {
+    std::vector<StrayContact>& found = part_stray_contacts_[part];
+    found.clear();
+    for (auto k = static_cast<std::size_t>(begin); k < static_cast<std::size_t>(end); ++k) {
+      const std::uint32_t s = strays_[k];
+      const Watch& w = watches_[watch_of_[s]];
+      const double dx = g.x[s] - w.x, dy = g.y[s] - w.y, dz = g.z[s] - w.z;
+      if (w.fresh_after != builds_ || dx * dx + dy * dy + dz * dz > 0.25 * skin_ * skin_) {
+        watch(g, k);
+      }
+      check_watch(g, s, found);
+      check_strays(g, k, found);
+    }
+  };
+  if (strays < kStraysPerThread * team.size()) {
+    part_stray_contacts_.resize(1);
+    find(0, 0, strays);
+  } else {
+    team.parallel_chunks(strays, find);
+  }
+  for (const auto& found : part_stray_contacts_) {
+    stray_contacts_.insert(stray_contacts_.end(), found.begin(), found.end());
   }
   for (std::size_t k = 0; k < strays_.size(); ++k) {
     column_head_[static_cast<std::size_t>(stray_cell_[k][1]) * ncx_ + stray_cell_[k][0]] = -1;
@@ -111,12 +141,8 @@ void NeighborList::find_stray_contacts(const GrainState& g) {
 // is among them (the cells around it hold them all, the cells being a cutoff wide).
 void NeighborList::watch(const GrainState& g, std::size_t k) {
   const std::uint32_t s = strays_[k];
-  if (watch_of_[s] < 0) {
-    watch_of_[s] = static_cast<std::int32_t>(watches_used_++);
-    if (watches_.size() < watches_used_) watches_.resize(watches_used_);
-  }
   Watch& w = watches_[watch_of_[s]];
-  w = {g.x[s], g.y[s], g.z[s], std::move(w.near)};
+  w = {g.x[s], g.y[s], g.z[s], builds_, std::move(w.near)};
   w.near.clear();
   const double xs = g.x[s] - box_shift(g.x[s], lx_), ys = g.y[s] - box_shift(g.y[s], ly_);
   const double zs = g.z[s], rs = g.radius[s] + skin_;
@@ -139,7 +165,8 @@ void NeighborList::watch(const GrainState& g, std::size_t k) {
 // The stray is taken into the box by a whole number of box widths (exactly), like the positions
 // at the last build; the grains that have not strayed lie within half a box of it then, after one
 // width's shift at most.
-void NeighborList::check_watch(const GrainState& g, std::uint32_t s) {
+void NeighborList::check_watch(const GrainState& g, std::uint32_t s,
+                               std::vector<StrayContact>& found) const {
   const double box_x = box_shift(g.x[s], lx_), box_y = box_shift(g.y[s], ly_);
   const double xs = g.x[s] - box_x, ys = g.y[s] - box_y, zs = g.z[s], rs = g.radius[s];
   for (const std::uint32_t j : watches_[watch_of_[s]].near) {
@@ -148,13 +175,14 @@ void NeighborList::check_watch(const GrainState& g, std::uint32_t s) {
     const double dx = g.x[j] + shift_x - g.x[s], dy = g.y[j] + shift_y - g.y[s], dz = g.z[j] - zs;
     const double reach = rs + g.radius[j];
     if (dx * dx + dy * dy + dz * dz < reach * reach && !is_stray_[j]) {
-      add_stray_contact(s, j, shift_x, shift_y);
+      add_stray_contact(s, j, shift_x, shift_y, found);
     }
   }
 }
 
 // The strays in the cells around this one's, each pair once.
-void NeighborList::check_strays(const GrainState& g, std::size_t k) {
+void NeighborList::check_strays(const GrainState& g, std::size_t k,
+                                std::vector<StrayContact>& found) const {
   const std::uint32_t s = strays_[k];
   around(stray_cell_[k], [&](int cx, int cy, int cz_lo, int cz_hi) {
     const auto column = static_cast<std::size_t>(cy) * ncx_ + cx;
@@ -167,7 +195,9 @@ void NeighborList::check_strays(const GrainState& g, std::size_t k) {
       const double shift_y = periodic_ ? -ly_ * std::nearbyint(dy0 / ly_) : 0.0;
       const double dx = g.x[j] + shift_x - g.x[s], dy = g.y[j] + shift_y - g.y[s];
       const double dz = g.z[j] - g.z[s], reach = g.radius[s] + g.radius[j];
-      if (dx * dx + dy * dy + dz * dz < reach * reach) add_stray_contact(s, j, shift_x, shift_y);
+      if (dx * dx + dy * dy + dz * dz < reach * reach) {
+        add_stray_contact(s, j, shift_x, shift_y, found);
+      }
     }
   });
 }
@@ -216,7 +246,7 @@ void NeighborList::around(const std::array<int, 3>& cell, Visit&& visit) const {
 
 // A touching pair (a, b) separated by x[b] + shift_x - x[a], unless the list has it.
 void NeighborList::add_stray_contact(std::uint32_t a, std::uint32_t b, double shift_x,
-                                     double shift_y) {
+                                     double shift_y, std::vector<StrayContact>& found) const {
   if (listed(a, b, shift_x, shift_y)) return;
   if (a > b) {
     std::swap(a, b);
@@ -229,7 +259,7 @@ void NeighborList::add_stray_contact(std::uint32_t a, std::uint32_t b, double sh
         return std::pair{c.i, c.j} < key;
       });
   const bool touched = last != last_stray_contacts_.end() && last->i == a && last->j == b;
-  stray_contacts_.push_back({a, b, shift_x, shift_y, touched ? last->history : 0.0});
+  found.push_back({a, b, shift_x, shift_y, touched ? last->history : 0.0});
 }
 
 // Whether the list pairs a with b through this image (from a's row, or the mirror from b's).

@@ -29,11 +29,11 @@ class NeighborList {
   // Rebuilds the list when asked to (`force`) or when it is stale, else finds the strays'
   // contacts; true when it rebuilt.
   bool update(GrainState& g, ThreadTeam& team, bool force);
-  // Records the strays; true when more than a 32nd of the grains have strayed, or the grains
-  // are not those of the last build.
+  // Records the strays; true when more than a 32nd of the grains have strayed, or one has moved
+  // more than the skin, or the grains are not those of the last build.
   bool stale(const GrainState& g, ThreadTeam& team);
   // The touching pairs of a stray that the list lacks, into stray_contacts_, with their history.
-  void find_stray_contacts(const GrainState& g);
+  void find_stray_contacts(const GrainState& g, ThreadTeam& team);
   // Wraps positions (if periodic), reorders grains into cell order, rebuilds the list and
   // carries the contact history over by grain id (the stray contacts' too).
   void rebuild(GrainState& g, ThreadTeam& team);
@@ -100,14 +100,15 @@ class NeighborList {
   // Stray contacts: the cells around a position, the candidates in them, and the list's own pairs.
   static constexpr double kFarLayer = 1e6;  // layers further out are one (keeps int in range)
   void watch(const GrainState& g, std::size_t k);
-  void check_watch(const GrainState& g, std::uint32_t s);
-  void check_strays(const GrainState& g, std::size_t k);
+  void check_watch(const GrainState& g, std::uint32_t s, std::vector<StrayContact>& found) const;
+  void check_strays(const GrainState& g, std::size_t k, std::vector<StrayContact>& found) const;
   double nearest_image(double d, double l) const;
   double box_shift(double x, double l) const;
   std::array<int, 3> cell_at(double x, double y, double z) const;
   template <class Visit>
   void around(const std::array<int, 3>& cell, Visit&& visit) const;
-  void add_stray_contact(std::uint32_t a, std::uint32_t b, double shift_x, double shift_y);
+  void add_stray_contact(std::uint32_t a, std::uint32_t b, double shift_x, double shift_y,
+                         std::vector<StrayContact>& found) const;
   bool listed(std::uint32_t a, std::uint32_t b, double shift_x, double shift_y) const;
 
   double lx_, ly_;
@@ -142,9 +143,12 @@ class NeighborList {
   std::vector<std::array<int, 3>> stray_cell_;     // by index into strays_
   std::vector<StrayContact> last_stray_contacts_;  // the step before's, for their history
   struct Watch {
-    double x, y, z;                   // where the stray was when its watch was made
-    std::vector<std::uint32_t> near;  // slots
+    double x, y, z;            // where the stray was when its watch was made
+    std::int64_t fresh_after;  // the build it was made after (an older one's slots are stale)
+    std::vector<std::uint32_t> near;
   };
+  static constexpr int kStraysPerThread = 16;  // fewer are found on the calling thread alone
+  std::vector<std::vector<StrayContact>> part_stray_contacts_;
   std::vector<Watch> watches_;  // [0, watches_used_) in use since the last build
   std::size_t watches_used_ = 0;
   std::vector<std::int32_t> watch_of_;  // by slot: index into watches_, or -1

@@ -90,7 +90,7 @@ StabilityGuard::StabilityGuard(const World& w)
   // With an open top, 10^4 d above the highest start: paper beds reach 14 d and a splash 3.6 d,
   // so only a grain escaping from a field stronger than gravity gets there.
   z_high_ = s.box.lid ? *s.box.lid + d : highest_centre(w.grains) + kOpenCeiling;
-  // Periodic positions are wrapped at each rebuild and drift by at most skin/2 in between.
+  // Periodic positions are wrapped at each rebuild and drift by at most the skin in between.
   const double mx = s.box.sides == Sides::periodic ? s.box.x + s.run.skin : d;
   const double my = s.box.sides == Sides::periodic ? s.box.y + s.run.skin : d;
   x_low_ = -mx, x_high_ = s.box.x + mx;

@@ -98,18 +98,21 @@ TEST(NeighborList, SortsGrainsIntoCellOrder) {
   EXPECT_EQ(ids.size(), 300u) << "a permutation: every grain once";
 }
 
-TEST(NeighborList, StaleOnlyWhenMoreThanA32ndHaveStrayed) {
+TEST(NeighborList, StaleWhenMoreThanA32ndHaveStrayedOrOneBeyondTheSkin) {
   GrainState g = random_grains(64, 8.0, 8.0, 5.0, 9);
   NeighborList nl(8.0, 8.0, true, 0.3, 1.2);
   ThreadTeam team(1);
   nl.rebuild(g, team);
   EXPECT_FALSE(nl.stale(g, team));
-  g.x[0] += 0.16;  // two strays (moved more than skin/2): not yet
-  g.z[1] -= 3.0;
+  g.x[0] += 0.16;   // two strays (moved more than skin/2): not yet
+  g.z[1] -= 0.299;  // (not beyond the skin)
   g.y[2] += 0.149;  // and one within skin/2
   EXPECT_FALSE(nl.stale(g, team));
+  g.z[1] -= 0.002;
+  EXPECT_TRUE(nl.stale(g, team)) << "a grain beyond the skin";
+  g.z[1] += 0.002;
   g.y[2] += 0.002;
-  EXPECT_TRUE(nl.stale(g, team));
+  EXPECT_TRUE(nl.stale(g, team)) << "a third stray";
   g.active = 63;
   nl.rebuild(g, team);
   g.active = 64;
@@ -136,11 +139,11 @@ std::multiset<std::pair<int, int>> touching(const GrainState& g, const NeighborL
 // Dense random grains, each moved up to skin/2 and a 32nd of them further, in four rounds of up
 // to 0.4 d each (across cells and seams; their watches renewed or not): after each round the list
 // and the stray contacts hold every touching pair exactly once.
-void expect_strays_covered(bool periodic, double lx, double ly) {
+void expect_strays_covered(bool periodic, double lx, double ly, int threads = 1) {
   const double skin = 0.3;
-  GrainState g = random_grains(640, lx, ly, 6.0, 11);
+  GrainState g = random_grains(static_cast<int>(10 * lx * ly), lx, ly, 6.0, 11);
   NeighborList nl(lx, ly, periodic, skin, 1.2);
-  ThreadTeam team(1);
+  ThreadTeam team(threads);
   nl.rebuild(g, team);
   Rng rng(12);
   std::int64_t stray_contacts = 0;
@@ -156,8 +159,8 @@ void expect_strays_covered(bool periodic, double lx, double ly) {
         g.y[i] = std::clamp(g.y[i], 0.0, ly - 1e-9);
       }
     }
-    ASSERT_FALSE(nl.stale(g, team));
-    nl.find_stray_contacts(g);
+    nl.stale(g, team);  // records the strays (the moves go beyond the skin, for a harder test)
+    nl.find_stray_contacts(g, team);
     stray_contacts += static_cast<std::int64_t>(nl.stray_contacts_.size());
     const auto found = touching(g, nl);
     const auto expected = brute_force(g, lx, ly, periodic, 0.0);
@@ -177,6 +180,9 @@ TEST(NeighborList, StrayContactsCompleteANarrowPeriodicList) {
 TEST(NeighborList, StrayContactsCompleteTheWalledList) {
   expect_strays_covered(false, 8.0, 8.0);
 }
+TEST(NeighborList, StrayContactsCompleteTheListWithThreeThreads) {
+  expect_strays_covered(true, 16.0, 16.0, 3);  // 80 strays: shared out among the threads
+}
 
 // A stray contact keeps its history from step to step, and a rebuild carries it into the list.
 TEST(NeighborList, StrayContactsKeepTheirHistory) {
@@ -192,11 +198,11 @@ TEST(NeighborList, StrayContactsKeepTheirHistory) {
   const auto grain = [&](std::uint32_t id) { return g.id[0] == id ? 0 : 1; };
   g.x[grain(1)] = 1.95;  // grain 1 strays into contact with grain 0
   nl.stale(g, team);
-  nl.find_stray_contacts(g);
+  nl.find_stray_contacts(g, team);
   ASSERT_EQ(nl.stray_contacts_.size(), 1u);
   nl.stray_contacts_[0].history = 0.05;  // as the pair loop records the overlap
   nl.stale(g, team);
-  nl.find_stray_contacts(g);
+  nl.find_stray_contacts(g, team);
   ASSERT_EQ(nl.stray_contacts_.size(), 1u);
   EXPECT_EQ(nl.stray_contacts_[0].history, 0.05);
   nl.rebuild(g, team);
