@@ -77,7 +77,10 @@ class PlaneWalls final : public Effect {
     return axis == 0 ? g.x.data() : axis == 1 ? g.y.data() : g.z.data();
   }
 
-  void push(World& w, const WallPlane& p, const std::vector<std::uint32_t>& near) const {
+  // On the team, each part taking the grains of its own slots, which it also owns in the pair
+  // loop and the kicks (written from one thread, they would have to move between the cores'
+  // caches every step).
+  void push(World& w, const WallPlane& p, const std::vector<std::uint32_t>& near) {
     GrainState& g = w.grains;
     const double wall = p.position + motion_.offset(w.time);
     const double wall_speed = motion_.speed(w.time);
@@ -85,27 +88,37 @@ class PlaneWalls final : public Effect {
     const double* vel = p.axis == 0 ? g.vx.data() : p.axis == 1 ? g.vy.data() : g.vz.data();
     double* force = p.axis == 0 ? g.fx.data() : p.axis == 1 ? g.fy.data() : g.fz.data();
     double* history = g.wall_history[p.slot].data();
-    double max_overlap = w.max_overlap;
-    for (const std::uint32_t i : near) {
-      const double delta = g.radius[i] - p.side * (pos[i] - wall);
-      if (delta <= 0.0) {
-        history[i] = 0.0;
-        continue;
+    tallies_.assign(static_cast<std::size_t>(w.team.chunks()), {w.max_overlap, 0});
+    w.team.parallel_chunks(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
+      Tally& tally = tallies_[part];
+      auto i = std::lower_bound(near.begin(), near.end(), begin);
+      for (; i != near.end() && *i < end; ++i) {
+        const double delta = g.radius[*i] - p.side * (pos[*i] - wall);
+        if (delta <= 0.0) {
+          history[*i] = 0.0;
+          continue;
+        }
+        tally.hits += history[*i] <= 0.0 && p.slot == GrainState::kFloor;
+        const double approach = -p.side * (vel[*i] - wall_speed);
+        force[*i] += p.side * law_.force(delta, approach, g.mass[*i], history[*i]);
+        tally.max_overlap = std::max(tally.max_overlap, delta);
       }
-      if (history[i] <= 0.0 && p.slot == GrainState::kFloor) {
-        ++w.counters.floor_hits;
-      }
-      const double approach = -p.side * (vel[i] - wall_speed);
-      force[i] += p.side * law_.force(delta, approach, g.mass[i], history[i]);
-      max_overlap = std::max(max_overlap, delta);
+    });
+    for (const Tally& t : tallies_) {
+      w.max_overlap = std::max(w.max_overlap, t.max_overlap);
+      w.counters.floor_hits += t.hits;
     }
-    w.max_overlap = max_overlap;
   }
 
+  struct Tally {
+    double max_overlap;
+    std::int64_t hits;
+  };
   Law law_;
   std::vector<WallPlane> planes_;
   WallMotion motion_;
-  std::vector<std::vector<std::uint32_t>> near_;  // per plane: slots that may touch it
+  std::vector<std::vector<std::uint32_t>> near_;  // per plane: slots that may touch it, ascending
+  std::vector<Tally> tallies_;                    // per part
 };
 
 // The walls of `planes` with the scene's contact law.
