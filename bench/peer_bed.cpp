@@ -3,8 +3,9 @@
 // t_c = pi sqrt(m/2 / k), skin, vibrating floor (A = 0.5 d, peak speed 2.7 sqrt(g d)) and lid at
 // 60 d. Like their decks: untimed settling, then two timed runs.
 // Usage: peer_bed DATAFILE [NSETTLE] [NRUN] [THREADS] [SKIN]
-// Prints: grainstorm N particle_steps_per_s mean_height kinetic_energy_per_grain height_error
-// kinetic_energy_error (standard errors of the means from 8 batch means; runs on stderr)
+// Prints: grainstorm N particle_steps_per_s mean_height (of the centre of mass, as the peers')
+// kinetic_energy_per_grain height_error kinetic_energy_error (standard errors of the means from 8
+// batch means; runs on stderr)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -68,6 +69,19 @@ Scene peer_scene(const std::string& data, int threads, double skin) {
   return s;
 }
 
+// The peers' "mean height" is the centre of mass (LAMMPS's and LIGGGHTS's xcm), not the mean of
+// the grains' heights (Frame::bed_height): in the 288-grain bed the heavier grains ride lower and
+// the centre of mass lies 0.09 d below, the whole gap there was (docs/performance.md).
+double centre_of_mass_height(const grainstorm::Snapshot& snap) {
+  double mz = 0.0, m = 0.0;
+  for (std::size_t k = 0; k < snap.pos.size(); ++k) {
+    const double mass = snap.diameter[k] * snap.diameter[k] * snap.diameter[k];
+    mz += mass * snap.pos[k][2];
+    m += mass;
+  }
+  return mz / m;
+}
+
 // The standard error of the mean of correlated samples, from 8 batch means (as bench/peers.sh
 // computes it for the peers' thermo rows).
 double standard_error(const std::vector<double>& samples) {
@@ -119,7 +133,7 @@ int main(int argc, char** argv) {
       sim.advance(every);
       wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const grainstorm::Frame f = sim.frame();
-      heights.push_back(f.bed_height);
+      heights.push_back(centre_of_mass_height(sim.snapshot()));
       kinetic.push_back(f.kinetic_energy);
     }
     const long timed = steps / every * every;
