@@ -5,8 +5,9 @@
 // columns of contiguous slots), each with its periodic image known from the wrap, so no pair is
 // tested twice and no rounding is needed.
 // Between rebuilds, a grain that has moved more than half the skin (a stray) may touch a grain
-// the list does not pair it with; the strays' contacts outside the list are found afresh every
-// step with the cell list, until so many grains have strayed that a rebuild is cheaper. A bed's
+// the list does not pair it with; the strays' contacts outside the list are found every step,
+// among the grains that were near each stray at the build and among the strays, until so many
+// grains have strayed that a rebuild is cheaper. A bed's
 // fastest grains then no longer set the rebuild rate, and a bigger bed, with faster outliers, is
 // not rebuilt more often.
 // Periodic in x and y when asked: positions are wrapped only at a rebuild and each pair keeps its
