@@ -184,8 +184,14 @@ class PairKernel final : public PairForces {
   // otherwise alias the vectors' own pointers, which would then be reloaded for every pair.
   struct Grains {
     explicit Grains(const GrainState& g)
-        : x(g.x.data()), y(g.y.data()), z(g.z.data()), r(g.radius.data()), vx(g.vx.data()),
-          vy(g.vy.data()), vz(g.vz.data()), m(g.mass.data()) {}
+        : x(g.x.data()),
+          y(g.y.data()),
+          z(g.z.data()),
+          r(g.radius.data()),
+          vx(g.vx.data()),
+          vy(g.vy.data()),
+          vz(g.vz.data()),
+          m(g.mass.data()) {}
     const double *x, *y, *z, *r, *vx, *vy, *vz, *m;
   };
   struct Tally {
