@@ -102,7 +102,8 @@ void NeighborList::find_stray_contacts(const GrainState& g, ThreadTeam& team) {
   // Each stray's contacts depend on nothing but the positions, so the team shares the strays
   // out (once there are enough to pay for it) and sorting makes the result the same for any split.
   const auto strays = static_cast<std::int64_t>(strays_.size());
-  part_stray_contacts_.resize(static_cast<std::size_t>(team.chunks()));
+  const bool serial = strays < kStraysPerThread * team.size();
+  part_stray_contacts_.resize(serial ? 1 : static_cast<std::size_t>(team.chunks()));
   const auto find = [&](int part, std::int64_t begin, std::int64_t end) {
     std::vector<StrayContact>& found = part_stray_contacts_[part];
     found.clear();
@@ -117,8 +118,7 @@ void NeighborList::find_stray_contacts(const GrainState& g, ThreadTeam& team) {
       check_strays(g, k, found);
     }
   };
-  if (strays < kStraysPerThread * team.size()) {
-    part_stray_contacts_.resize(1);
+  if (serial) {
     find(0, 0, strays);
   } else {
     team.parallel_chunks(strays, find);
