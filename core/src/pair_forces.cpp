@@ -237,16 +237,25 @@ class PairKernel final : public PairForces {
     return true;
   }
 
-  // The spilled contributions, in thread order: deterministic for a fixed thread count.
+  // The spilled contributions, in chunk order: deterministic for a fixed thread count. Each
+  // thread adds those to its own slots, so a grain's force stays in its owner's cache: written
+  // from the other core, it would cost the owner a transfer in each of the passes that follow.
   void merge(World& w) const {
     GrainState& g = w.grains;
-    for (const ThreadSink& sink : sinks_) {
-      for (const auto& s : sink.spilled) {
-        g.fx[s.slot] += s.fx;
-        g.fy[s.slot] += s.fy;
-        g.fz[s.slot] += s.fz;
+    w.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
+      for (const ThreadSink& sink : sinks_) {
+        for (const auto& s : sink.spilled) {
+          if (s.slot < begin || s.slot >= end) continue;
+          g.fx[s.slot] += s.fx;
+          g.fy[s.slot] += s.fy;
+          g.fz[s.slot] += s.fz;
+        }
+        for (const std::int64_t k : sink.touched) {
+          if (k >= begin && k < end) ++w.contacts[k];
+        }
       }
-      for (const std::int64_t k : sink.touched) ++w.contacts[k];
+    });
+    for (const ThreadSink& sink : sinks_) {
       w.max_overlap = std::max(w.max_overlap, sink.max_overlap);
       w.counters.collisions += sink.collisions;
       for (const auto& [upper, lower] : sink.collided) Charge::collide(g, upper, lower);
