@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "effect.hpp"
+#include "forces.hpp"
 #include "initial_state.hpp"
 #include "pair_forces.hpp"
 #include "verlet.hpp"
@@ -37,15 +38,6 @@ struct Fluidized {
     pairs = make_pair_forces(scene, false);
     for (int s = 0; s < 3000; ++s) step();
   }
-  void forces() {
-    GrainState& g = world.grains;
-    if (world.neighbors.update(g, world.team, world.rebuild_needed)) {
-      world.rebuild_needed = false;
-      for (auto& e : effects) e.effect->after_rebuild(world);
-    }
-    pairs->compute(world);
-    for (auto& e : effects) e.effect->add_forces(world);
-  }
   // As Simulation's step, without the effects' hooks and the guard.
   void step() {
     GrainState& g = world.grains;
@@ -55,7 +47,7 @@ struct Fluidized {
     kick_drift_axis(g.y.data(), g.vy.data(), g.fy.data(), m, 0.5 * dt, dt, 0, g.active);
     kick_drift_axis(g.z.data(), g.vz.data(), g.fz.data(), m, 0.5 * dt, dt, 0, g.active);
     world.time = static_cast<double>(++world.step) * dt;
-    forces();
+    compute_forces(world, *pairs, effects);
     kick_axis(g.vx.data(), g.fx.data(), m, 0.5 * dt, 0, g.active);
     kick_axis(g.vy.data(), g.fy.data(), m, 0.5 * dt, 0, g.active);
     kick_axis(g.vz.data(), g.fz.data(), m, 0.5 * dt, 0, g.active);

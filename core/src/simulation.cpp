@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "effect.hpp"
+#include "forces.hpp"
 #include "frame_meter.hpp"
 #include "initial_state.hpp"
 #include "pair_forces.hpp"
@@ -35,18 +36,8 @@ struct Simulation::Impl {
         pairs(make_pair_forces(scene, needs_contact_counts(scene))) {
     place_initial_grains(world);
     effects = compose_effects(scene, world);
-    compute_forces();
+    compute_forces(world, *pairs, effects);
     guard.emplace(world).check(world);
-  }
-
-  void compute_forces() {
-    GrainState& g = world.grains;
-    if (world.neighbors.update(g, world.team, world.rebuild_needed)) {
-      world.rebuild_needed = false;
-      for (auto& e : effects) e.effect->after_rebuild(world);
-    }
-    pairs->compute(world);
-    for (auto& e : effects) e.effect->add_forces(world);
   }
 
   // The step's first half kick and the drift in one pass; the forces are used up here, so they
@@ -78,7 +69,7 @@ struct Simulation::Impl {
     ++world.step;
     world.time = static_cast<double>(world.step) * dt;
     for (auto& e : effects) e.effect->after_drift(world);
-    compute_forces();
+    compute_forces(world, *pairs, effects);
     kick(0.5 * dt);
     for (auto& e : effects) e.effect->end_step(world);
     guard->after_step(world);
