@@ -35,7 +35,8 @@ struct DirectSink {
 
 // One thread's view: it owns the slots [begin, end) and writes their forces directly (no other
 // thread writes there); what it adds to grains outside its range (neighbours across a range
-// boundary, a thin layer) is spilled and added afterwards in thread order.
+// boundary, a thin layer) is spilled and added afterwards in chunk order, by the threads that own
+// those grains (merge).
 struct ThreadSink {
   struct Spill {
     std::int64_t slot;
@@ -243,15 +244,16 @@ class PairKernel final : public PairForces {
   void merge(World& w) const {
     GrainState& g = w.grains;
     w.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
+      const auto mine = [&](std::int64_t k) { return k >= begin && k < end; };
       for (const ThreadSink& sink : sinks_) {
         for (const auto& s : sink.spilled) {
-          if (s.slot < begin || s.slot >= end) continue;
+          if (!mine(s.slot)) continue;
           g.fx[s.slot] += s.fx;
           g.fy[s.slot] += s.fy;
           g.fz[s.slot] += s.fz;
         }
         for (const std::int64_t k : sink.touched) {
-          if (k >= begin && k < end) ++w.contacts[k];
+          if (mine(k)) ++w.contacts[k];
         }
       }
     });
