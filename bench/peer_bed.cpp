@@ -3,14 +3,19 @@
 // t_c = pi sqrt(m/2 / k), skin, vibrating floor (A = 0.5 d, peak speed 2.7 sqrt(g d)) and lid at
 // 60 d. Like their decks: untimed settling, then two timed runs.
 // Usage: peer_bed DATAFILE [NSETTLE] [NRUN] [THREADS] [SKIN]
+// THREADS may be a list, "1,2": then one bed per count, all from the same state, and their timed
+// steps interleaved in blocks (1000 steps, or a tenth of NRUN), so that the host's swings in
+// speed, which last longer than a block, fall on every count alike.
 // Prints: grainstorm N particle_steps_per_s mean_height (of the centre of mass, as the peers')
 // kinetic_energy_per_grain height_error kinetic_energy_error (standard errors of the means from 8
-// batch means; runs on stderr)
+// batch means; runs on stderr). With a list, a line per count, labelled grainstorm_tTHREADS, and
+// each later count's speed-up over the first on stderr.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -106,6 +111,33 @@ double mean_of(const std::vector<double>& v) {
   return sum / static_cast<double>(v.size());
 }
 
+// One bed on one thread count: its samples and timings.
+struct Bed {
+  Bed(const std::string& data, int count, double skin)
+      : threads(count), sim(peer_scene(data, count, skin)) {}
+  int threads;
+  grainstorm::Simulation sim;
+  std::vector<double> heights, kinetic;
+  double wall = 0.0, rate_sum = 0.0;
+  std::int64_t builds = 0;
+
+  void block(long steps) {
+    const auto start = std::chrono::steady_clock::now();
+    sim.advance(steps);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const grainstorm::Frame f = sim.frame();
+    heights.push_back(centre_of_mass_height(sim.snapshot()));
+    kinetic.push_back(f.kinetic_energy);
+  }
+};
+
+std::vector<int> thread_counts(const std::string& list) {
+  std::vector<int> counts;
+  std::stringstream in(list);
+  for (std::string item; std::getline(in, item, ',');) counts.push_back(std::stoi(item));
+  return counts;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,38 +147,47 @@ int main(int argc, char** argv) {
   }
   const long settle = argc > 2 ? std::stol(argv[2]) : 20000;
   const long steps = argc > 3 ? std::stol(argv[3]) : 40000;
-  const int threads = argc > 4 ? std::stoi(argv[4]) : 1;
+  const std::vector<int> counts = thread_counts(argc > 4 ? argv[4] : "1");
   const double skin = argc > 5 ? std::stod(argv[5]) : 0.2;
-  grainstorm::Simulation sim(peer_scene(argv[1], threads, skin));
-  sim.advance(settle);
-  const auto n = static_cast<double>(sim.scene().grains.initial.size());
+  std::vector<std::unique_ptr<Bed>> beds;
+  for (const int t : counts) {
+    beds.push_back(std::make_unique<Bed>(argv[1], t, skin));
+    beds.back()->sim.advance(settle);
+  }
+  const auto n = static_cast<double>(beds.front()->sim.scene().grains.initial.size());
   // Sampled every 1000 steps (the decks' thermo interval as bench/peers.sh runs them), for the
   // physics comparison.
   const long every = std::min(1000L, std::max(1L, steps / 10));
-  std::vector<double> heights, kinetic;
-  double sum = 0.0;
+  const long timed = steps / every * every;
   for (int run = 1; run <= 2; ++run) {
-    const auto builds = sim.neighbor_builds();
-    double wall = 0.0;
-    for (long done = 0; done + every <= steps; done += every) {
-      const auto start = std::chrono::steady_clock::now();
-      sim.advance(every);
-      wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const grainstorm::Frame f = sim.frame();
-      heights.push_back(centre_of_mass_height(sim.snapshot()));
-      kinetic.push_back(f.kinetic_energy);
+    for (auto& b : beds) {
+      b->wall = 0.0;
+      b->builds = b->sim.neighbor_builds();
     }
-    const long timed = steps / every * every;
-    const double rate = n * static_cast<double>(timed) / wall;
-    sum += rate;
-    std::fprintf(stderr,
-                 "  grainstorm run%d: %.0f grains x %ld steps in %.2f s -> %.4g particle-steps/s"
-                 " (%.1f steps per list build)\n",
-                 run, n, timed, wall, rate,
-                 static_cast<double>(timed) / static_cast<double>(sim.neighbor_builds() - builds));
+    for (long done = 0; done + every <= steps; done += every) {
+      for (auto& b : beds) b->block(every);
+    }
+    for (auto& b : beds) {
+      const double rate = n * static_cast<double>(timed) / b->wall;
+      b->rate_sum += rate;
+      const auto builds = static_cast<double>(b->sim.neighbor_builds() - b->builds);
+      std::fprintf(stderr,
+                   "  grainstorm run%d, %d thread(s): %.0f grains x %ld steps in %.2f s -> %.4g"
+                   " particle-steps/s (%.1f steps per list build)\n",
+                   run, b->threads, n, timed, b->wall, rate, static_cast<double>(timed) / builds);
+    }
   }
   // Same columns as the peers' lines, plus the mean height (d) and kinetic energy per grain and
   // their standard errors.
-  std::printf("grainstorm %.0f %.4g %.3f %.3f %.3f %.3f\n", n, sum / 2.0, mean_of(heights),
-              mean_of(kinetic), standard_error(heights), standard_error(kinetic));
+  for (const auto& b : beds) {
+    const std::string label =
+        beds.size() == 1 ? "grainstorm" : "grainstorm_t" + std::to_string(b->threads);
+    std::printf("%s %.0f %.4g %.3f %.3f %.3f %.3f\n", label.c_str(), n, b->rate_sum / 2.0,
+                mean_of(b->heights), mean_of(b->kinetic), standard_error(b->heights),
+                standard_error(b->kinetic));
+  }
+  for (std::size_t k = 1; k < beds.size(); ++k) {
+    std::fprintf(stderr, "  %d threads against %d: %.2fx\n", beds[k]->threads,
+                 beds.front()->threads, beds[k]->rate_sum / beds.front()->rate_sum);
+  }
 }

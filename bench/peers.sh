@@ -3,9 +3,11 @@
 # physics in all three (spring-dashpot k = 2000 m g/d, e = 0.94, dt = t_c/20, skin 0.2 d, floor
 # z = A sin(2 pi f t) with peak speed 2.7 sqrt(g d), lid at 60 d, the same initial state), run
 # alternately REPEATS times on one thread each (at 13248 grains also grainstorm on 2 threads and
-# LAMMPS on 2 MPI ranks), then grainstorm alone at 100k grains on 1 and 2 threads. Prints particle-steps per second, mean height and kinetic energy per grain with their
-# standard errors (8 batch means of samples every 1000 steps; the decks run as given except that
-# their thermo output comes every 1000 steps instead of 10000), and ratios.
+# LAMMPS on 2 MPI ranks), then grainstorm alone at 100k grains on 1 and 2 threads. grainstorm's
+# one- and two-thread beds run interleaved in one process, so their ratio is steady. Prints
+# particle-steps per second, mean height and kinetic energy per grain with their standard errors
+# (8 batch means of samples every 1000 steps; the decks run as given except that their thermo
+# output comes every 1000 steps instead of 10000), and ratios.
 # Usage: bench/peers.sh   (after scripts/build.sh release; installs lammps/liggghts if missing)
 # Environment: REPEATS (3), SIZES ("288 828 13248"), BIG (100000; 0 skips it), PEERS_DIR.
 set -euo pipefail
@@ -18,13 +20,13 @@ for n in ${SIZES:-288 828 13248}; do
   for r in $(seq "$repeats"); do
     echo "== N=$n repeat $r $(date +%T)" >&2
     peer lammps "$n" | tee -a "$results"
-    "$bed" "$data" "$(settle_for "$n")" "$(steps_for "$n")" 1 2>/dev/null | tee -a "$results"
+    # at 13248 grains one and two threads interleaved (bench/peer_bed.cpp), for a steady ratio
+    threads=1
+    if [ "$n" = 13248 ]; then threads=1,2; fi
+    "$bed" "$data" "$(settle_for "$n")" "$(steps_for "$n")" "$threads" 2>/dev/null |
+      tee -a "$results"
     peer liggghts "$n" | tee -a "$results"
-    if [ "$n" = 13248 ]; then
-      peer lammps_np2 "$n" | tee -a "$results"
-      "$bed" "$data" "$(settle_for "$n")" "$(steps_for "$n")" 2 2>/dev/null |
-        sed "s/^grainstorm/grainstorm_t2/" | tee -a "$results"
-    fi
+    if [ "$n" = 13248 ]; then peer lammps_np2 "$n" | tee -a "$results"; fi
   done
 done
 
@@ -32,10 +34,8 @@ big="${BIG:-100000}"
 if [ "$big" != 0 ]; then
   data="$(data_for "$big")"
   for r in $(seq "$repeats"); do
-    for t in 1 2; do
-      echo "== N=$big threads=$t repeat $r $(date +%T)" >&2
-      "$bed" "$data" "$(settle_for "$big")" 1000 "$t" 2>/dev/null | sed "s/^grainstorm/grainstorm_t$t/" | tee -a "$results"
-    done
+    echo "== N=$big threads=1,2 repeat $r $(date +%T)" >&2
+    "$bed" "$data" "$(settle_for "$big")" 1000 1,2 2>/dev/null | tee -a "$results"
   done
 fi
 
@@ -67,4 +67,10 @@ for n in sorted({k[0] for k in by}):
         verdict = agree(gs[0], rs[0]) if code in ("lammps", "liggghts", "lammps_np2") else ""
         ratio = (g2 if code == "lammps_np2" else g) / rate
         print(f"| {n} | {code} | {rate:.3g} | {z} | {ke} | {ratio:.2f} | {verdict} |")
+for n in sorted({k[0] for k in by}):
+    t1, t2 = by.get((n, "grainstorm_t1")), by.get((n, "grainstorm_t2"))
+    if t1 and t2:  # the same process's beds, repeat by repeat
+        ratios = [b[0] / a[0] for a, b in zip(t1, t2)]
+        print(f"\n{n} grains, grainstorm on 2 threads against 1 (interleaved), per repeat: "
+              + ", ".join(f"{r:.2f}x" for r in ratios) + f"; median {statistics.median(ratios):.2f}x")
 PY
