@@ -18,6 +18,11 @@ struct DirectSink {
   double max_overlap;
   std::int64_t collisions = 0;
 
+  struct Owned {  // every slot
+    constexpr bool operator()(std::int64_t) const { return true; }
+  };
+  Owned owned() const { return {}; }
+  void spill(std::int64_t, double, double, double) {}
   void add(std::int64_t i, double fx, double fy, double fz) {
     w.grains.fx[i] += fx;
     w.grains.fy[i] += fy;
@@ -60,15 +65,16 @@ struct ThreadSink {
     max_overlap = world.max_overlap;
     collisions = 0;
   }
-  bool owns(std::int64_t i) const { return i >= begin && i < end; }
-  void add(std::int64_t i, double x, double y, double z) {
-    if (!owns(i)) {
-      spilled.push_back({i, x, y, z});
-      return;
-    }
-    w->grains.fx[i] += x;
-    w->grains.fy[i] += y;
-    w->grains.fz[i] += z;
+  // By value, so that the pair loop keeps the range in registers.
+  struct Owned {
+    std::int64_t begin, end;
+    bool operator()(std::int64_t i) const { return i >= begin && i < end; }
+  };
+  Owned owned() const { return {begin, end}; }
+  bool owns(std::int64_t i) const { return owned()(i); }
+  // Out of line: the loop's common path then holds no call that could change its pointers.
+  [[gnu::noinline]] void spill(std::int64_t i, double x, double y, double z) {
+    spilled.push_back({i, x, y, z});
   }
   template <class Charge>
   void collide(std::int64_t upper, std::int64_t lower) {
@@ -138,28 +144,46 @@ class PairKernel final : public PairForces {
   }
 
  private:
-  // The pairs owned by slots [begin, end).
+  // The pairs owned by slots [begin, end). Every array is read through a local pointer and the
+  // range is held by value: read through the vectors and the sink, they may, for all the compiler
+  // knows, change with any store, and were reloaded pair by pair (one core running the chunks
+  // with a ThreadSink took 24 % longer than with the DirectSink).
   template <class Sink>
   void loop(World& w, std::int64_t begin, std::int64_t end, Sink& sink) const {
     NeighborList& nl = w.neighbors;
     const Grains g(w.grains);
     const double *x = g.x, *y = g.y, *z = g.z;
+    double *fx = w.grains.fx.data(), *fy = w.grains.fy.data(), *fz = w.grains.fz.data();
+    const std::int64_t* start = nl.start_.data();
+    const std::uint32_t* neighbor = nl.neighbor_.data();
+    const std::uint8_t* image = nl.image_.data();
+    double* history = nl.history_.data();
+    const double *image_dx = nl.image_dx_, *image_dy = nl.image_dy_;
+    const typename Sink::Owned owned = sink.owned();
     Tally tally{sink.max_overlap};
     for (std::int64_t i = begin; i < end; ++i) {
       double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-      for (std::int64_t k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
-        const std::int64_t j = nl.neighbor_[k];
-        const double dx = x[j] + nl.image_dx_[nl.image_[k]] - x[i];
-        const double dy = y[j] + nl.image_dy_[nl.image_[k]] - y[i];
+      for (std::int64_t k = start[i]; k < start[i + 1]; ++k) {
+        const std::int64_t j = neighbor[k];
+        const double dx = x[j] + image_dx[image[k]] - x[i];
+        const double dy = y[j] + image_dy[image[k]] - y[i];
         const double dz = z[j] - z[i];
         Push p;
-        if (!push(g, i, j, dx, dy, dz, nl.history_[k], tally, sink, p)) continue;
+        if (!push(g, i, j, dx, dy, dz, history[k], tally, sink, p)) continue;
         fxi -= p.fx;
         fyi -= p.fy;
         fzi -= p.fz;
-        sink.add(j, p.fx, p.fy, p.fz);
+        if (owned(j)) {
+          fx[j] += p.fx;
+          fy[j] += p.fy;
+          fz[j] += p.fz;
+        } else {
+          sink.spill(j, p.fx, p.fy, p.fz);
+        }
       }
-      sink.add(i, fxi, fyi, fzi);
+      fx[i] += fxi;  // i is in the range
+      fy[i] += fyi;
+      fz[i] += fzi;
     }
     sink.max_overlap = tally.max_overlap;
     sink.collisions += tally.collisions;
