@@ -5,9 +5,11 @@
 namespace grainstorm {
 
 namespace {
-// Long enough to bridge the serial code between two loops of a step, short enough not to matter
-// to other jobs on the machine when the simulation is done.
-constexpr auto kSpin = std::chrono::microseconds(50);
+// Long enough to bridge the serial code between two loops of a step, and the host's short stalls
+// of the other thread (with 50 us, 1000-5000 sleeps in 12000 steps of 13248 grains, each costing
+// a wake-up; with 500 us, about 100), short enough not to matter to other jobs on the machine
+// when the simulation is done.
+constexpr auto kSpin = std::chrono::microseconds(500);
 }  // namespace
 
 ThreadTeam::ThreadTeam(int threads)
