@@ -4,7 +4,8 @@
 # z = A sin(2 pi f t) with peak speed 2.7 sqrt(g d), lid at 60 d, the same initial state), run
 # alternately REPEATS times on one thread each (at 13248 grains also grainstorm on 2 threads and
 # LAMMPS on 2 MPI ranks), then grainstorm alone at 100k grains on 1 and 2 threads. grainstorm's
-# one- and two-thread beds run interleaved in one process, so their ratio is steady. Prints
+# one- and two-thread beds run interleaved in one process, so their ratio is steady; LAMMPS's
+# 2 ranks run right after its 1. Each code's two-core speed-up is printed repeat by repeat. Prints
 # particle-steps per second, mean height and kinetic energy per grain with their standard errors
 # (8 batch means of samples every 1000 steps; the decks run as given except that their thermo
 # output comes every 1000 steps instead of 10000), and ratios.
@@ -20,13 +21,14 @@ for n in ${SIZES:-288 828 13248}; do
   for r in $(seq "$repeats"); do
     echo "== N=$n repeat $r $(date +%T)" >&2
     peer lammps "$n" | tee -a "$results"
+    # LAMMPS's 2 ranks right after its 1, so that both meet the same phase of the host
+    if [ "$n" = 13248 ]; then peer lammps_np2 "$n" | tee -a "$results"; fi
     # at 13248 grains one and two threads interleaved (bench/peer_bed.cpp), for a steady ratio
     threads=1
     if [ "$n" = 13248 ]; then threads=1,2; fi
     "$bed" "$data" "$(settle_for "$n")" "$(steps_for "$n")" "$threads" 2>/dev/null |
       tee -a "$results"
     peer liggghts "$n" | tee -a "$results"
-    if [ "$n" = 13248 ]; then peer lammps_np2 "$n" | tee -a "$results"; fi
   done
 done
 
@@ -72,5 +74,10 @@ for n in sorted({k[0] for k in by}):
     if t1 and t2:  # the same process's beds, repeat by repeat
         ratios = [b[0] / a[0] for a, b in zip(t1, t2)]
         print(f"\n{n} grains, grainstorm on 2 threads against 1 (interleaved), per repeat: "
+              + ", ".join(f"{r:.2f}x" for r in ratios) + f"; median {statistics.median(ratios):.2f}x")
+    l1, l2 = by.get((n, "lammps")), by.get((n, "lammps_np2"))
+    if l1 and l2:  # one run after the other, in the same repeat
+        ratios = [b[0] / a[0] for a, b in zip(l1, l2)]
+        print(f"{n} grains, LAMMPS on 2 ranks against 1 (run after run), per repeat: "
               + ", ".join(f"{r:.2f}x" for r in ratios) + f"; median {statistics.median(ratios):.2f}x")
 PY
