@@ -1,6 +1,7 @@
 // Google Benchmark micro-benchmarks of the core's three hot pieces, on a fluidized paper-like bed
 // (spring-dashpot, vibrating floor, 828 grains or the size given by the benchmark argument):
 // the pair loop, a neighbour-list rebuild, and one whole step. items/s = particle-steps/s.
+// BM_PairLoop's second argument is the thread count, so its scaling shows without a full run.
 // BM_TeamPass times the thread team itself on the drift's pass.
 #include <benchmark/benchmark.h>
 
@@ -16,8 +17,9 @@
 namespace grainstorm {
 namespace {
 
-Scene bed(std::int64_t n) {
+Scene bed(std::int64_t n, int threads = 1) {
   Scene s;
+  s.run.threads = threads;
   const double edge = 8.0 * std::sqrt(static_cast<double>(n) / 828.0);
   s.box.x = s.box.y = std::max(8.0, edge);
   s.box.lid = 60.0;
@@ -32,7 +34,8 @@ Scene bed(std::int64_t n) {
 
 // A world advanced far enough that the lattice has collapsed into a driven bed.
 struct Fluidized {
-  explicit Fluidized(std::int64_t n) : scene(bed(n)), world(scene, derive(scene)) {
+  explicit Fluidized(std::int64_t n, int threads = 1)
+      : scene(bed(n, threads)), world(scene, derive(scene)) {
     place_initial_grains(world);
     effects = compose_effects(scene, world);
     pairs = make_pair_forces(scene, false);
@@ -59,7 +62,7 @@ struct Fluidized {
 };
 
 void BM_PairLoop(benchmark::State& state) {
-  Fluidized f(state.range(0));
+  Fluidized f(state.range(0), static_cast<int>(state.range(1)));
   for (auto _ : state) {
     f.pairs->compute(f.world);
     benchmark::ClobberMemory();
@@ -106,7 +109,13 @@ void BM_TeamPass(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * grains * passes);
 }
 
-BENCHMARK(BM_PairLoop)->Arg(828)->Arg(13248);
+BENCHMARK(BM_PairLoop)
+    ->Args({828, 1})
+    ->Args({13248, 1})
+    ->Args({13248, 2})
+    ->Args({100000, 1})
+    ->Args({100000, 2})
+    ->UseRealTime();
 BENCHMARK(BM_NeighborRebuild)->Arg(828)->Arg(13248);
 BENCHMARK(BM_Step)->Arg(828)->Arg(13248);
 BENCHMARK(BM_TeamPass)
