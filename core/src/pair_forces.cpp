@@ -22,7 +22,7 @@ struct DirectSink {
     constexpr bool operator()(std::int64_t) const { return true; }
   };
   Owned owned() const { return {}; }
-  void spill(std::int64_t, double, double, double) {}
+  void spill(std::int64_t, double, double, double) {}  // never reached: every slot is owned
   void add(std::int64_t i, double fx, double fy, double fz) {
     w.grains.fx[i] += fx;
     w.grains.fy[i] += fy;
