@@ -268,7 +268,7 @@ class PairKernel final : public PairForces {
   void merge(World& w) const {
     GrainState& g = w.grains;
     w.team.parallel_for(g.active, [&](int, std::int64_t begin, std::int64_t end) {
-      const auto mine = [&](std::int64_t k) { return k >= begin && k < end; };
+      const ThreadSink::Owned mine{begin, end};
       for (const ThreadSink& sink : sinks_) {
         for (const auto& s : sink.spilled) {
           if (!mine(s.slot)) continue;
