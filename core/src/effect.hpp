@@ -21,7 +21,9 @@ class Effect {
   // After each neighbour-list rebuild (grains were reordered; nobody moved more than the skin
   // since): a chance to prune per-grain work.
   virtual void after_rebuild(World&) {}
-  // After the step is complete: removal and re-entry.
+  // After the step's forces: removal and re-entry. The closing half kick may be put off until the
+  // next step (simulation.cpp), so the velocities are not to be read here, and a grain whose
+  // velocity is set here must have its force cleared, or the kick will still be added to it.
   virtual void end_step(World&) {}
   // Energy stored by this effect (gravitational, or elastic in wall contacts).
   virtual double potential_energy(const World&) const { return 0.0; }

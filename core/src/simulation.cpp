@@ -3,6 +3,7 @@
 #include <chrono>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "effect.hpp"
 #include "forces.hpp"
@@ -41,14 +42,16 @@ struct Simulation::Impl {
   }
 
   // The step's first half kick and the drift in one pass; the forces are used up here, so they
-  // are cleared in the same pass for the force computation that follows.
-  void kick_drift(double half_dt, double dt) {
+  // are cleared in the same pass for the force computation that follows. With `closing`, the
+  // previous step's closing half kick comes first in the same pass.
+  void kick_drift(bool closing, double half_dt, double dt) {
     GrainState& g = world.grains;
+    const auto axis = closing ? kick_kick_drift_axis : kick_drift_axis;
     world.team.parallel_chunks(g.active, [&](int, std::int64_t begin, std::int64_t end) {
       const double* m = g.inv_mass.data();
-      kick_drift_axis(g.x.data(), g.vx.data(), g.fx.data(), m, half_dt, dt, begin, end);
-      kick_drift_axis(g.y.data(), g.vy.data(), g.fy.data(), m, half_dt, dt, begin, end);
-      kick_drift_axis(g.z.data(), g.vz.data(), g.fz.data(), m, half_dt, dt, begin, end);
+      axis(g.x.data(), g.vx.data(), g.fx.data(), m, half_dt, dt, begin, end);
+      axis(g.y.data(), g.vy.data(), g.fy.data(), m, half_dt, dt, begin, end);
+      axis(g.z.data(), g.vz.data(), g.fz.data(), m, half_dt, dt, begin, end);
     });
   }
 
@@ -62,17 +65,28 @@ struct Simulation::Impl {
     });
   }
 
-  // Velocity Verlet: half kick, drift, boundaries, forces at the new positions, half kick.
-  void step_once() {
+  // Velocity Verlet: half kick, drift, boundaries, forces at the new positions, half kick. The
+  // closing half kick and the next step's first use the same forces, so where nobody looks at
+  // the velocities in between (`may_defer`: no frame follows, and no guard check is due) the
+  // closing one is put off and done in the next step's pass: one pass over the grains fewer, the
+  // same bits. end_step effects run with the kick still put off (see Effect::end_step).
+  void step_once(bool may_defer) {
     const double dt = world.dt;
-    kick_drift(0.5 * dt, dt);
+    kick_drift(std::exchange(kick_pending, false), 0.5 * dt, dt);
     ++world.step;
     world.time = static_cast<double>(world.step) * dt;
     for (auto& e : effects) e.effect->after_drift(world);
     compute_forces(world, *pairs, effects);
-    kick(0.5 * dt);
+    kick_pending = may_defer && !guard->due(world.step);
+    if (!kick_pending) kick(0.5 * dt);
     for (auto& e : effects) e.effect->end_step(world);
     guard->after_step(world);
+  }
+
+  // Applies a put-off closing kick, so that the state is that of a whole step.
+  void settle() {
+    if (kick_pending) kick(0.5 * world.dt);
+    kick_pending = false;
   }
 
   Scene scene;
@@ -80,6 +94,7 @@ struct Simulation::Impl {
   std::unique_ptr<PairForces> pairs;
   std::vector<ComposedEffect> effects;
   std::int64_t next_seq = 0;
+  bool kick_pending = false;            // the last step's closing half kick is not applied yet
   std::optional<StabilityGuard> guard;  // needs the placed grains
 };
 
@@ -87,7 +102,8 @@ Simulation::Simulation(const Scene& scene) : impl_(std::make_unique<Impl>(scene)
 Simulation::~Simulation() = default;
 
 void Simulation::advance(std::int64_t steps) {
-  for (std::int64_t s = 0; s < steps; ++s) impl_->step_once();
+  for (std::int64_t s = 0; s < steps; ++s) impl_->step_once(s + 1 < steps);
+  impl_->settle();
 }
 
 Frame Simulation::frame() {
@@ -106,9 +122,11 @@ Summary Simulation::run(Observer& observer) {
   while (step() < s.run.steps) {
     if (observer.should_stop()) {
       summary.stopped = true;
+      impl_->settle();
       break;
     }
-    impl_->step_once();
+    const std::int64_t next = step() + 1;
+    impl_->step_once(next % s.output.every != 0 && next != s.run.steps);
     if (step() % s.output.every != 0 && step() != s.run.steps) continue;
     Frame f = frame();
     if (f.step > s.run.warmup_steps) averages.add(f, previous);

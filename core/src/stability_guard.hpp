@@ -23,8 +23,9 @@ class StabilityGuard {
  public:
   explicit StabilityGuard(const World& w);
 
+  static bool due(std::int64_t step) { return step % kGuardInterval == 0; }
   void after_step(const World& w) const {
-    if (w.step % kGuardInterval == 0) check(w);
+    if (due(w.step)) check(w);
   }
   // Throws SimulationFailure when the state is broken.
   void check(const World& w) const;

@@ -54,5 +54,34 @@ TEST(Determinism, FixedThreadCountSameBits) {
   EXPECT_EQ(first["grains"], first_serial["grains"]);
 }
 
+// advance(n) puts each step's closing half kick off into the next step's pass (simulation.cpp);
+// advance(1) never does. Both must give the same bits, also with removals and on two threads.
+void expect_put_off_kicks_change_nothing(const Scene& s, std::int64_t steps) {
+  Simulation whole(s), one_by_one(s);
+  whole.advance(steps);
+  for (std::int64_t k = 0; k < steps; ++k) one_by_one.advance(1);
+  const Snapshot a = whole.snapshot(), b = one_by_one.snapshot();
+  EXPECT_EQ(a.pos, b.pos);
+  EXPECT_EQ(a.vel, b.vel);
+  EXPECT_EQ(a.top, b.top);
+  EXPECT_EQ(a.bottom, b.bottom);
+  EXPECT_EQ(whole.frame().collisions, one_by_one.frame().collisions);
+}
+
+TEST(Determinism, PutOffKickSameBits) {
+  Scene s = test::load_scene("demo.json");
+  s.effects.field->levitation_charge = 2.0;  // removals within the run
+  expect_put_off_kicks_change_nothing(s, 3000);
+  Simulation probe(s);
+  probe.advance(3000);
+  EXPECT_GT(probe.frame().removed.value_or(0), 0);
+}
+
+TEST(Determinism, PutOffKickSameBitsOnTwoThreads) {
+  Scene s = test::load_scene("bed-828.json");
+  s.run.threads = 2;
+  expect_put_off_kicks_change_nothing(s, 1500);
+}
+
 }  // namespace
 }  // namespace grainstorm
