@@ -69,15 +69,24 @@ for n in sorted({k[0] for k in by}):
         verdict = agree(gs[0], rs[0]) if code in ("lammps", "liggghts", "lammps_np2") else ""
         ratio = (g2 if code == "lammps_np2" else g) / rate
         print(f"| {n} | {code} | {rate:.3g} | {z} | {ke} | {ratio:.2f} | {verdict} |")
+def overhead(n, one, two):
+    # What the second core costs: a step's time on two cores less half its time on one, in us.
+    # A code that is faster on one core gets a smaller speed-up from the same cost.
+    costs = [1e6 * (n / b[0] - n / (2 * a[0])) for a, b in zip(one, two)]
+    step = statistics.median(1e6 * n / a[0] for a in one)
+    return (f"; the second core costs {statistics.median(costs):.0f} us a step (median; "
+            f"a step takes {step:.0f} us on one core)")
 for n in sorted({k[0] for k in by}):
     t1, t2 = by.get((n, "grainstorm_t1")), by.get((n, "grainstorm_t2"))
     if t1 and t2:  # the same process's beds, repeat by repeat
         ratios = [b[0] / a[0] for a, b in zip(t1, t2)]
         print(f"\n{n} grains, grainstorm on 2 threads against 1 (interleaved), per repeat: "
-              + ", ".join(f"{r:.2f}x" for r in ratios) + f"; median {statistics.median(ratios):.2f}x")
+              + ", ".join(f"{r:.2f}x" for r in ratios) + f"; median {statistics.median(ratios):.2f}x"
+              + overhead(n, t1, t2))
     l1, l2 = by.get((n, "lammps")), by.get((n, "lammps_np2"))
     if l1 and l2:  # one run after the other, in the same repeat
         ratios = [b[0] / a[0] for a, b in zip(l1, l2)]
         print(f"{n} grains, LAMMPS on 2 ranks against 1 (run after run), per repeat: "
-              + ", ".join(f"{r:.2f}x" for r in ratios) + f"; median {statistics.median(ratios):.2f}x")
+              + ", ".join(f"{r:.2f}x" for r in ratios) + f"; median {statistics.median(ratios):.2f}x"
+              + overhead(n, l1, l2))
 PY
