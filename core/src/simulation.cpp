@@ -126,8 +126,9 @@ Summary Simulation::run(Observer& observer) {
       break;
     }
     const std::int64_t next = step() + 1;
-    impl_->step_once(next % s.output.every != 0 && next != s.run.steps);
-    if (step() % s.output.every != 0 && step() != s.run.steps) continue;
+    const bool frame_due = next % s.output.every == 0 || next == s.run.steps;
+    impl_->step_once(!frame_due);
+    if (!frame_due) continue;
     Frame f = frame();
     if (f.step > s.run.warmup_steps) averages.add(f, previous);
     observer.on_frame(f);
