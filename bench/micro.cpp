@@ -40,25 +40,36 @@ struct Fluidized {
     effects = compose_effects(scene, world);
     pairs = make_pair_forces(scene, false);
     for (int s = 0; s < 3000; ++s) step();
+    settle();
   }
-  // As Simulation's step, without the effects' hooks and the guard.
+  // As Simulation's step between frames, without the effects' hooks and the guard: the closing
+  // half kick is put off into the next step's pass.
   void step() {
     GrainState& g = world.grains;
     const double dt = world.dt;
     const double* m = g.inv_mass.data();
-    kick_drift_axis(g.x.data(), g.vx.data(), g.fx.data(), m, 0.5 * dt, dt, 0, g.active);
-    kick_drift_axis(g.y.data(), g.vy.data(), g.fy.data(), m, 0.5 * dt, dt, 0, g.active);
-    kick_drift_axis(g.z.data(), g.vz.data(), g.fz.data(), m, 0.5 * dt, dt, 0, g.active);
+    const auto axis = kick_pending ? kick_kick_drift_axis : kick_drift_axis;
+    axis(g.x.data(), g.vx.data(), g.fx.data(), m, 0.5 * dt, dt, 0, g.active);
+    axis(g.y.data(), g.vy.data(), g.fy.data(), m, 0.5 * dt, dt, 0, g.active);
+    axis(g.z.data(), g.vz.data(), g.fz.data(), m, 0.5 * dt, dt, 0, g.active);
     world.time = static_cast<double>(++world.step) * dt;
     compute_forces(world, *pairs, effects);
-    kick_axis(g.vx.data(), g.fx.data(), m, 0.5 * dt, 0, g.active);
-    kick_axis(g.vy.data(), g.fy.data(), m, 0.5 * dt, 0, g.active);
-    kick_axis(g.vz.data(), g.fz.data(), m, 0.5 * dt, 0, g.active);
+    kick_pending = true;
+  }
+  void settle() {
+    if (!kick_pending) return;
+    GrainState& g = world.grains;
+    const double* m = g.inv_mass.data();
+    kick_axis(g.vx.data(), g.fx.data(), m, 0.5 * world.dt, 0, g.active);
+    kick_axis(g.vy.data(), g.fy.data(), m, 0.5 * world.dt, 0, g.active);
+    kick_axis(g.vz.data(), g.fz.data(), m, 0.5 * world.dt, 0, g.active);
+    kick_pending = false;
   }
   Scene scene;
   World world;
   std::vector<ComposedEffect> effects;
   std::unique_ptr<PairForces> pairs;
+  bool kick_pending = false;
 };
 
 void BM_PairLoop(benchmark::State& state) {
