@@ -47,22 +47,13 @@ struct Fluidized {
   void step() {
     GrainState& g = world.grains;
     const double dt = world.dt;
-    const double* m = g.inv_mass.data();
-    const auto axis = kick_pending ? kick_kick_drift_axis : kick_drift_axis;
-    axis(g.x.data(), g.vx.data(), g.fx.data(), m, 0.5 * dt, dt, 0, g.active);
-    axis(g.y.data(), g.vy.data(), g.fy.data(), m, 0.5 * dt, dt, 0, g.active);
-    axis(g.z.data(), g.vz.data(), g.fz.data(), m, 0.5 * dt, dt, 0, g.active);
+    kick_drift_grains(g, kick_pending, 0.5 * dt, dt, 0, g.active);
     world.time = static_cast<double>(++world.step) * dt;
     compute_forces(world, *pairs, effects);
     kick_pending = true;
   }
   void settle() {
-    if (!kick_pending) return;
-    GrainState& g = world.grains;
-    const double* m = g.inv_mass.data();
-    kick_axis(g.vx.data(), g.fx.data(), m, 0.5 * world.dt, 0, g.active);
-    kick_axis(g.vy.data(), g.fy.data(), m, 0.5 * world.dt, 0, g.active);
-    kick_axis(g.vz.data(), g.fz.data(), m, 0.5 * world.dt, 0, g.active);
+    if (kick_pending) kick_grains(world.grains, 0.5 * world.dt, 0, world.grains.active);
     kick_pending = false;
   }
   Scene scene;

@@ -46,22 +46,15 @@ struct Simulation::Impl {
   // previous step's closing half kick comes first in the same pass.
   void kick_drift(bool closing, double half_dt, double dt) {
     GrainState& g = world.grains;
-    const auto axis = closing ? kick_kick_drift_axis : kick_drift_axis;
     world.team.parallel_chunks(g.active, [&](int, std::int64_t begin, std::int64_t end) {
-      const double* m = g.inv_mass.data();
-      axis(g.x.data(), g.vx.data(), g.fx.data(), m, half_dt, dt, begin, end);
-      axis(g.y.data(), g.vy.data(), g.fy.data(), m, half_dt, dt, begin, end);
-      axis(g.z.data(), g.vz.data(), g.fz.data(), m, half_dt, dt, begin, end);
+      kick_drift_grains(g, closing, half_dt, dt, begin, end);
     });
   }
 
   void kick(double half_dt) {
     GrainState& g = world.grains;
     world.team.parallel_chunks(g.active, [&](int, std::int64_t begin, std::int64_t end) {
-      const double* m = g.inv_mass.data();
-      kick_axis(g.vx.data(), g.fx.data(), m, half_dt, begin, end);
-      kick_axis(g.vy.data(), g.fy.data(), m, half_dt, begin, end);
-      kick_axis(g.vz.data(), g.fz.data(), m, half_dt, begin, end);
+      kick_grains(g, half_dt, begin, end);
     });
   }
 
