@@ -81,6 +81,7 @@ class PlaneWalls final : public Effect {
   // loop and the kicks (written from one thread, they would have to move between the cores'
   // caches every step).
   void push(World& w, const WallPlane& p, const std::vector<std::uint32_t>& near) {
+    if (near.empty()) return;  // a lid that no grain reaches would still cost a region
     GrainState& g = w.grains;
     const double wall = p.position + motion_.offset(w.time);
     const double wall_speed = motion_.speed(w.time);
