@@ -57,6 +57,35 @@ TEST(SplashFloor, LaunchesNeutralizesAndRepolarizes) {
   EXPECT_EQ(sim.ledger().floor, static_cast<std::int64_t>(2.5 * kChargeScale));
 }
 
+// 64 charged grains 2.5 d apart, dropped from staggered heights: they never touch one another, so
+// the thread count changes nothing. On three threads the floor's chunks each count their own
+// splashes and the charge the floor takes, and the sums must come out whole.
+TEST(SplashFloor, ChunksOnThreeThreadsCountEverySplash) {
+  Scene s = test::bare_scene();
+  s.effects.gravity = Gravity{};
+  s.effects.charging = Charging{};
+  s.effects.splash_floor = SplashFloor{2.7};
+  for (int k = 0; k < 64; ++k) {
+    InitialGrain g = test::grain({1.25 + 2.5 * (k % 8), 1.25 + 2.5 * (k / 8), 1.0 + 0.5 * (k % 7)});
+    g.top = -3.0;
+    g.bottom = 0.5;
+    s.grains.initial.push_back(g);
+  }
+  Simulation one(s);
+  s.run.threads = 3;
+  Simulation three(s);
+  one.advance(3000);
+  three.advance(3000);
+  const std::int64_t first_splashes = 64 * static_cast<std::int64_t>(2.5 * kChargeScale);
+  for (Simulation* sim : {&one, &three}) {
+    EXPECT_GE(sim->frame().floor_hits, 64) << "every grain has splashed";
+    EXPECT_EQ(sim->ledger().floor, first_splashes) << "each neutralized once, then neutral";
+  }
+  EXPECT_EQ(three.frame().floor_hits, one.frame().floor_hits);
+  EXPECT_EQ(three.snapshot().pos, one.snapshot().pos);
+  EXPECT_EQ(three.snapshot().top, one.snapshot().top);
+}
+
 TEST(FloorWall, BouncesWithTheRestitutionOfTheLaw) {
   Scene s = one_grain({5, 5, 0.51}, {0, 0, -1});
   s.contact.restitution = 0.8;

@@ -12,9 +12,11 @@ class FieldEffect final : public Effect {
 
   void add_forces(World& w) override {
     GrainState& s = w.grains;
-    for (std::int64_t i = 0; i < s.active; ++i) {
-      s.fz[i] += per_unit_ * static_cast<double>(s.net_charge(i));
-    }
+    w.team.parallel_chunks(s.active, [&](int, std::int64_t begin, std::int64_t end) {
+      for (std::int64_t i = begin; i < end; ++i) {
+        s.fz[i] += per_unit_ * static_cast<double>(s.net_charge(i));
+      }
+    });
   }
 
  private:

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "charge_rule.hpp"
 #include "effects/factories.hpp"
@@ -20,8 +22,8 @@ class LevitationRemovalEffect final : public Effect {
 
   void end_step(World& w) override {
     GrainState& g = w.grains;
-    for (std::int64_t i = 0; i < g.active;) {
-      if (!levitates(g, i) || w.contacts[i] != 0) {
+    for (std::int64_t i = first_leaving(w); i < g.active;) {
+      if (!leaves(w, i)) {
         ++i;
         continue;
       }
@@ -35,8 +37,26 @@ class LevitationRemovalEffect final : public Effect {
   }
 
  private:
-  bool levitates(const GrainState& g, std::int64_t i) const {
-    return -static_cast<double>(g.net_charge(i)) > g.mass[i] * threshold_;
+  // Levitating and touching no one.
+  bool leaves(const World& w, std::int64_t i) const {
+    const GrainState& g = w.grains;
+    return -static_cast<double>(g.net_charge(i)) > g.mass[i] * threshold_ && w.contacts[i] == 0;
+  }
+
+  // The first slot whose grain leaves, or `active`. Most steps remove no one, so the scan runs on
+  // the team; the serial pass above starts there, skipping only slots it would pass unchanged.
+  std::int64_t first_leaving(World& w) {
+    const std::int64_t active = w.grains.active;
+    first_.assign(static_cast<std::size_t>(w.team.chunks()), active);
+    w.team.parallel_chunks(active, [&](int part, std::int64_t begin, std::int64_t end) {
+      for (std::int64_t i = begin; i < end; ++i) {
+        if (leaves(w, i)) {
+          first_[part] = i;
+          return;
+        }
+      }
+    });
+    return *std::min_element(first_.begin(), first_.end());
   }
 
   void remove(World& w, std::int64_t i) const {
@@ -102,6 +122,7 @@ class LevitationRemovalEffect final : public Effect {
   }
 
   static constexpr int kAttempts = 16;
+  std::vector<std::int64_t> first_;  // per chunk: its first leaving slot
   double threshold_;
   double entry_speed_;
   double floor_top_;

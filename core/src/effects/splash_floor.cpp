@@ -1,3 +1,5 @@
+#include <vector>
+
 #include "charge_rule.hpp"
 #include "effects/factories.hpp"
 
@@ -10,24 +12,39 @@ class SplashFloorEffect final : public Effect {
  public:
   explicit SplashFloorEffect(const SplashFloor& p) : v0_(p.v0) {}
 
+  // On the team, each chunk counting its own splashes; the counts are integers, so their sum does
+  // not depend on the split.
   void after_drift(World& w) override {
     GrainState& s = w.grains;
-    for (std::int64_t i = 0; i < s.active; ++i) {
-      if (s.z[i] - s.radius[i] > 0.0) continue;
-      s.z[i] = s.radius[i];
-      s.vx[i] = 0.0;
-      s.vy[i] = 0.0;
-      s.vz[i] = v0_;
-      ++w.counters.floor_hits;
-      if (s.charged()) {
-        w.ledger.floor -= s.net_charge(i);
-        polarize_fresh(s, i);
+    tallies_.assign(static_cast<std::size_t>(w.team.chunks()), {});
+    w.team.parallel_chunks(s.active, [&](int part, std::int64_t begin, std::int64_t end) {
+      Tally& t = tallies_[part];
+      for (std::int64_t i = begin; i < end; ++i) {
+        if (s.z[i] - s.radius[i] > 0.0) continue;
+        s.z[i] = s.radius[i];
+        s.vx[i] = 0.0;
+        s.vy[i] = 0.0;
+        s.vz[i] = v0_;
+        ++t.hits;
+        if (s.charged()) {
+          t.charge -= s.net_charge(i);
+          polarize_fresh(s, i);
+        }
       }
+    });
+    for (const Tally& t : tallies_) {
+      w.counters.floor_hits += t.hits;
+      w.ledger.floor += t.charge;
     }
   }
 
  private:
+  struct Tally {
+    std::int64_t hits = 0;
+    std::int64_t charge = 0;  // the floor's change to the grains' charge
+  };
   double v0_;
+  std::vector<Tally> tallies_;
 };
 }  // namespace
 
