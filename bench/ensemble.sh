@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # What an ensemble gains from a second core, through the daemon: JOBS realizations (seeds 1..JOBS)
 # of the paper's bed (scenes/bed-828.json, all its effects) at each size in SIZES, run by a fresh
-# grainstormd three ways, in turn, ROUNDS times:
+# grainstormd four ways, in turn, ROUNDS times:
 #   workers1  one worker, each job on one thread (the baseline);
 #   workers2  two workers, each job on one thread: jobs in parallel;
-#   threads2  one worker, each job on two threads (`run.threads`): space split in two.
+#   threads2  one worker, each job on two threads (`run.threads`): space split in two;
+#   both2     two workers, each job on two threads: four threads on a 2-core machine.
 # Prints the ensemble's particle-steps per second (all jobs' grain-steps over the wall time from
 # the first submission to the last job's end) and each way's ratio to workers1 in the same round.
 # Usage: bench/ensemble.sh   (after scripts/build.sh release)
@@ -77,7 +78,8 @@ for n in ${SIZES:-828 13248}; do
     base="$(ensemble "$n" 1 1 workers1)"
     jobs_rate="$(ensemble "$n" 2 1 workers2)"
     threads_rate="$(ensemble "$n" 1 2 threads2)"
-    echo "$n $base $jobs_rate $threads_rate" | tee -a "$results" >&2
+    both_rate="$(ensemble "$n" 2 2 both2)"
+    echo "$n $base $jobs_rate $threads_rate $both_rate" | tee -a "$results" >&2
   done
 done
 
@@ -89,11 +91,12 @@ for line in open(sys.argv[1]):
     by[int(n)].append([float(r) for r in rates])
 print(f"\n{sys.argv[2]} jobs of the paper's bed, particle-steps/s of the whole ensemble "
       "(median over rounds; ratios to workers1 per round, then their median)")
-print("| N | workers1 (1 worker, 1 thread a job) | workers2 (2 workers) | threads2 (1 worker, 2 threads a job) |")
-print("|---|---|---|---|")
+print("| N | workers1 (1 worker, 1 thread a job) | workers2 (2 workers) "
+      "| threads2 (1 worker, 2 threads a job) | both2 (2 workers, 2 threads a job) |")
+print("|---|---|---|---|---|")
 for n, rows in sorted(by.items()):
     cells = [f"{statistics.median(r[0] for r in rows):.3g}"]
-    for k in (1, 2):
+    for k in (1, 2, 3):
         ratios = [r[k] / r[0] for r in rows]
         cells.append(f"{statistics.median(r[k] for r in rows):.3g} "
                      f"({', '.join(f'{x:.2f}' for x in ratios)}; median {statistics.median(ratios):.2f}x)")

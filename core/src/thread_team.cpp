@@ -10,6 +10,10 @@ namespace {
 // a wake-up; with 500 us, about 100), short enough not to matter to other jobs on the machine
 // when the simulation is done.
 constexpr auto kSpin = std::chrono::microseconds(500);
+// After this long the thread we wait for may be waiting for our core (more threads than cores:
+// two workers' jobs on two threads each, or ctest -j2): yielding lets it run. A region's usual
+// waits are shorter; yielding in them from the start cost 15 % at 828 grains on two threads.
+constexpr auto kYieldAfter = std::chrono::microseconds(20);
 }  // namespace
 
 ThreadTeam::ThreadTeam(int threads)
@@ -28,13 +32,16 @@ ThreadTeam::~ThreadTeam() {
 
 template <class Ready>
 void ThreadTeam::await(std::condition_variable& cv, Ready ready) {
-  const auto until = std::chrono::steady_clock::now() + kSpin;
+  const auto start = std::chrono::steady_clock::now();
   for (unsigned spins = 1; !ready(); ++spins) {
-    if (spins % 256 == 0 && std::chrono::steady_clock::now() > until) {  // the clock costs more
+    if (spins % 256 != 0) continue;  // the clock costs more than a check
+    const auto waited = std::chrono::steady_clock::now() - start;
+    if (waited > kSpin) {
       std::unique_lock lock(mutex_);
       cv.wait(lock, ready);
       return;
     }
+    if (waited > kYieldAfter) std::this_thread::yield();
   }
 }
 

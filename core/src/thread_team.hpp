@@ -4,7 +4,7 @@
 // thread, work runs inline.
 // A step has several parallel loops a few hundred microseconds apart, so the threads first spin
 // briefly for the next one (waking a sleeping thread costs tens of microseconds on a VM), then
-// sleep.
+// sleep. A long spin also yields the core, which the awaited thread may need.
 #pragma once
 
 #include <atomic>
@@ -44,7 +44,8 @@ class ThreadTeam {
   void run(std::int64_t n, int parts, bool shared, const Work& work);
   void do_share(int thread);
   void serve(int thread);
-  // Spins, then sleeps, until `ready` holds (checked under the mutex before sleeping).
+  // Spins (yielding after a while), then sleeps, until `ready` holds (checked under the mutex
+  // before sleeping).
   template <class Ready>
   void await(std::condition_variable& cv, Ready ready);
 
