@@ -12,6 +12,7 @@
 # Environment: SIZES ("828 13248"), JOBS (4), ROUNDS (3).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+source "$root/scripts/daemon_port.sh"
 daemon="$root/build/release/server/grainstormd"
 client="$root/build/release/client/grainstorm"
 for bin in "$daemon" "$client"; do
@@ -48,13 +49,8 @@ ensemble() {
   rm -rf "$work/data"
   "$daemon" --port 0 --workers "$workers" --data "$work/data" --log-level warn >"$work/out" &
   echo $! >"$work/pid"
-  local port=""
-  for _ in $(seq 100); do
-    port="$(sed -n 's/^grainstormd listening on .*:\([0-9]*\)$/\1/p' "$work/out")"
-    [ -n "$port" ] && break
-    sleep 0.05
-  done
-  [ -n "$port" ] || { echo "grainstormd did not start" >&2; exit 1; }
+  local port
+  port="$(daemon_port "$work/out")" || { echo "grainstormd did not start" >&2; exit 1; }
   export GRAINSTORM_SERVER="127.0.0.1:$port"
   local start end steps
   start="$(date +%s.%N)"

@@ -10,10 +10,6 @@ data="$(mktemp -d)"
 "$bin/server/grainstormd" --port 0 --data "$data" --workers 1 >"$data/stdout" 2>"$data/daemon.log" &
 daemon=$!
 trap 'kill -TERM "$daemon" 2>/dev/null; wait "$daemon" || true; rm -rf "$data"' EXIT
-for _ in $(seq 100); do
-  port="$(sed -n 's/^grainstormd listening on .*:\([0-9]*\)$/\1/p' "$data/stdout")"
-  [ -n "$port" ] && break
-  sleep 0.1
-done
-[ -n "$port" ] || { cat "$data/daemon.log" >&2; exit 1; }
+source scripts/daemon_port.sh
+port="$(daemon_port "$data/stdout")" || { cat "$data/daemon.log" >&2; exit 1; }
 GRAINSTORM_SERVER="127.0.0.1:$port" "$bin/client/grainstorm" submit "$scene" --watch

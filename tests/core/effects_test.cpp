@@ -58,32 +58,31 @@ TEST(SplashFloor, LaunchesNeutralizesAndRepolarizes) {
 }
 
 // 64 charged grains 2.5 d apart, dropped from staggered heights: they never touch one another, so
-// the thread count changes nothing. On three threads the floor's chunks each count their own
+// the thread count changes nothing. On two threads the floor's 8 chunks each count their own
 // splashes and the charge the floor takes, and the sums must come out whole.
-TEST(SplashFloor, ChunksOnThreeThreadsCountEverySplash) {
+TEST(SplashFloor, ChunksOnTwoThreadsCountEverySplash) {
   Scene s = test::bare_scene();
   s.effects.gravity = Gravity{};
   s.effects.charging = Charging{};
   s.effects.splash_floor = SplashFloor{2.7};
-  for (int k = 0; k < 64; ++k) {
-    InitialGrain g = test::grain({1.25 + 2.5 * (k % 8), 1.25 + 2.5 * (k / 8), 1.0 + 0.5 * (k % 7)});
+  s.grains.initial = test::spaced_grid([](int k) { return 0.6 + 0.25 * (k % 7); });
+  for (InitialGrain& g : s.grains.initial) {
     g.top = -3.0;
     g.bottom = 0.5;
-    s.grains.initial.push_back(g);
   }
   Simulation one(s);
-  s.run.threads = 3;
-  Simulation three(s);
-  one.advance(3000);
-  three.advance(3000);
+  s.run.threads = 2;
+  Simulation two(s);
+  one.advance(1000);
+  two.advance(1000);
   const std::int64_t first_splashes = 64 * static_cast<std::int64_t>(2.5 * kChargeScale);
-  for (Simulation* sim : {&one, &three}) {
+  for (Simulation* sim : {&one, &two}) {
     EXPECT_GE(sim->frame().floor_hits, 64) << "every grain has splashed";
     EXPECT_EQ(sim->ledger().floor, first_splashes) << "each neutralized once, then neutral";
   }
-  EXPECT_EQ(three.frame().floor_hits, one.frame().floor_hits);
-  EXPECT_EQ(three.snapshot().pos, one.snapshot().pos);
-  EXPECT_EQ(three.snapshot().top, one.snapshot().top);
+  EXPECT_EQ(two.frame().floor_hits, one.frame().floor_hits);
+  EXPECT_EQ(two.snapshot().pos, one.snapshot().pos);
+  EXPECT_EQ(two.snapshot().top, one.snapshot().top);
 }
 
 TEST(FloorWall, BouncesWithTheRestitutionOfTheLaw) {

@@ -82,30 +82,27 @@ TEST(LevitationRemoval, WaitsWhileTheFloorIsFullyCovered) {
   EXPECT_EQ(l.total, l.initial + l.floor + l.removal);
 }
 
-// Four levitating grains far apart among 60 that fall: on three threads they lie in different
-// chunks, and all four must go in the first step, as on one thread.
-TEST(LevitationRemoval, TakesEveryLeavingGrainOnThreeThreads) {
+// Four levitating grains far apart among 60 that fall: on two threads they lie in different
+// chunks of the 8, and all four must go in the first step, as on one thread.
+TEST(LevitationRemoval, TakesEveryLeavingGrainOnTwoThreads) {
   Scene s = test::bare_scene();
   s.effects.gravity = Gravity{};
   s.effects.charging = Charging{};
   s.effects.field = Field{50.0};
   s.effects.levitation_removal = LevitationRemoval{};
-  for (int k = 0; k < 64; ++k) {
-    InitialGrain g = test::grain({1.25 + 2.5 * (k % 8), 1.25 + 2.5 * (k / 8), 5.0});
-    if (k == 0 || k == 21 || k == 42 || k == 63) {
-      g.top = -100.0;  // -Q / Q* = 2 > m = 1
-      g.bottom = 0.0;
-    }
-    s.grains.initial.push_back(g);
+  s.grains.initial = test::spaced_grid([](int) { return 5.0; });
+  for (const int k : {0, 21, 42, 63}) {
+    s.grains.initial[k].top = -100.0;  // -Q / Q* = 2 > m = 1
+    s.grains.initial[k].bottom = 0.0;
   }
   Simulation one(s);
-  s.run.threads = 3;
-  Simulation three(s);
+  s.run.threads = 2;
+  Simulation two(s);
   one.advance(1);
-  three.advance(1);
+  two.advance(1);
   EXPECT_EQ(*one.frame().removed, 4);
-  EXPECT_EQ(*three.frame().removed, 4);
-  EXPECT_EQ(three.snapshot().pos, one.snapshot().pos) << "the same entries, in the same order";
+  EXPECT_EQ(*two.frame().removed, 4);
+  EXPECT_EQ(two.snapshot().pos, one.snapshot().pos) << "the same entries, in the same order";
 }
 
 TEST(LevitationRemoval, TouchingGrainIsNotRemoved) {

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "grainstorm/scene.hpp"
 #include "grainstorm/simulation.hpp"
@@ -28,6 +29,17 @@ inline InitialGrain grain(std::array<double, 3> pos, std::array<double, 3> vel =
   g.vel = vel;
   g.diameter = diameter;
   return g;
+}
+
+// 64 grains on an 8 x 8 grid of pitch 2.5 d across bare_scene's 20 d box, grain k at height
+// z(k): while they move only up and down, none touches another.
+template <class Height>
+std::vector<InitialGrain> spaced_grid(Height z) {
+  std::vector<InitialGrain> grains;
+  for (int k = 0; k < 64; ++k) {
+    grains.push_back(grain({1.25 + 2.5 * (k % 8), 1.25 + 2.5 * (k / 8), z(k)}));
+  }
+  return grains;
 }
 
 inline double distance(const Snapshot& s, std::size_t a, std::size_t b) {
