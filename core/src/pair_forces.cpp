@@ -41,8 +41,9 @@ struct DirectSink {
 // One thread's view: it owns the slots [begin, end) and writes their forces directly (no other
 // thread writes there); what it adds to grains outside its range (neighbours across a range
 // boundary, a thin layer) is spilled and added afterwards in chunk order, by the threads that own
-// those grains (merge).
-struct ThreadSink {
+// those grains (merge). On cache lines of its own: a spill writes the sink's vector, and the
+// next chunk's sink may be another thread's.
+struct alignas(64) ThreadSink {
   struct Spill {
     std::int64_t slot;
     double fx, fy, fz;

@@ -17,7 +17,7 @@ constexpr auto kYieldAfter = std::chrono::microseconds(20);
 }  // namespace
 
 ThreadTeam::ThreadTeam(int threads)
-    : size_(threads < 1 ? 1 : threads), next_(std::make_unique<std::atomic<int>[]>(size_)) {
+    : size_(threads < 1 ? 1 : threads), next_(std::make_unique<NextChunk[]>(size_)) {
   for (int part = 1; part < size_; ++part) workers_.emplace_back([this, part] { serve(part); });
 }
 
@@ -65,7 +65,7 @@ void ThreadTeam::run(std::int64_t n, int parts, bool shared, const Work& work) {
     n_ = n;
     parts_ = parts;
     shared_ = shared;
-    for (int t = 0; t < size_; ++t) next_[t].store(0);
+    for (int t = 0; t < size_; ++t) next_[t].index.store(0);
     pending_.store(size_ - 1);
     generation_.fetch_add(1);
   }
@@ -85,7 +85,7 @@ void ThreadTeam::do_share(int thread) {
   const int own = parts_ / size_;
   for (int k = 0; k < size_; ++k) {  // own chunks first, then the next thread's, and so on
     const int owner = (thread + k) % size_;
-    for (int c = next_[owner].fetch_add(1); c < own; c = next_[owner].fetch_add(1)) {
+    for (int c = next_[owner].index.fetch_add(1); c < own; c = next_[owner].index.fetch_add(1)) {
       part(owner * own + c);
     }
   }

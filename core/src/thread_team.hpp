@@ -57,7 +57,13 @@ class ThreadTeam {
   std::int64_t n_ = 0;
   int parts_ = 1;
   bool shared_ = false;  // parts taken in turn (parallel_chunks) or one per thread
-  std::unique_ptr<std::atomic<int>[]> next_;  // per thread: its next own chunk to take
+  // Per thread: its next own chunk to take. Each on a cache line of its own: the threads take
+  // their own chunks at the same moments, and on this machine's two dies a line shared between
+  // them costs 200-300 ns a take.
+  struct alignas(64) NextChunk {
+    std::atomic<int> index{0};
+  };
+  std::unique_ptr<NextChunk[]> next_;
   std::atomic<std::uint64_t> generation_{0};
   std::atomic<int> pending_{0};
   std::atomic<bool> stopping_{false};

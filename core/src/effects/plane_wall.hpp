@@ -91,7 +91,8 @@ class PlaneWalls final : public Effect {
     double* history = g.wall_history[p.slot].data();
     tallies_.assign(static_cast<std::size_t>(w.team.chunks()), {w.max_overlap, 0});
     w.team.parallel_chunks(g.active, [&](int part, std::int64_t begin, std::int64_t end) {
-      Tally& tally = tallies_[part];
+      // Counted here and stored once: the chunks' tallies share cache lines across the threads.
+      Tally tally = tallies_[part];
       auto i = std::lower_bound(near.begin(), near.end(), begin);
       for (; i != near.end() && *i < end; ++i) {
         const double delta = g.radius[*i] - p.side * (pos[*i] - wall);
@@ -104,6 +105,7 @@ class PlaneWalls final : public Effect {
         force[*i] += p.side * law_.force(delta, approach, g.mass[*i], history[*i]);
         tally.max_overlap = std::max(tally.max_overlap, delta);
       }
+      tallies_[part] = tally;
     });
     for (const Tally& t : tallies_) {
       w.max_overlap = std::max(w.max_overlap, t.max_overlap);

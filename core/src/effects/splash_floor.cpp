@@ -18,7 +18,7 @@ class SplashFloorEffect final : public Effect {
     GrainState& s = w.grains;
     tallies_.assign(static_cast<std::size_t>(w.team.chunks()), {});
     w.team.parallel_chunks(s.active, [&](int part, std::int64_t begin, std::int64_t end) {
-      Tally& t = tallies_[part];
+      Tally t;  // stored once: the chunks' tallies share cache lines across the threads
       for (std::int64_t i = begin; i < end; ++i) {
         if (s.z[i] - s.radius[i] > 0.0) continue;
         s.z[i] = s.radius[i];
@@ -31,6 +31,7 @@ class SplashFloorEffect final : public Effect {
           polarize_fresh(s, i);
         }
       }
+      tallies_[part] = t;
     });
     for (const Tally& t : tallies_) {
       w.counters.floor_hits += t.hits;
