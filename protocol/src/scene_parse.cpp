@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "enum_names.hpp"
+#include "grainstorm/protocol/json_text.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 #include "grainstorm/resolution.hpp"
 #include "json_reader.hpp"
@@ -235,13 +236,6 @@ void parse_header(const ObjectReader& o, Scene& scene) {
   read(o, "seed", [&](const Value& x) { scene.seed = x.unsigned_integer(); });
 }
 
-// nlohmann's message without its "[json.exception.parse_error.101] " prefix.
-std::string malformed_json_reason(const nlohmann::json::parse_error& e) {
-  const std::string what = e.what();
-  const std::size_t end = what.find("] ");
-  return "malformed JSON: " + (end == std::string::npos ? what : what.substr(end + 2));
-}
-
 void throw_first_problem(const Scene& scene) {
   const std::vector<SceneProblem> problems = check(scene);
   if (!problems.empty()) throw ValidationError(problems.front().path, problems.front().reason);
@@ -276,9 +270,9 @@ Scene parse_scene(const nlohmann::json& doc) {
 Scene parse_scene_text(std::string_view text) {
   nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ValidationError("", malformed_json_reason(e));
+    doc = parse_json_text(text);
+  } catch (const JsonTextError& e) {
+    throw ValidationError(e.path(), e.reason());
   }
   return parse_scene(doc);
 }

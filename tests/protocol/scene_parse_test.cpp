@@ -55,6 +55,28 @@ TEST(SceneParse, MalformedJsonIsRejectedAtTheDocument) {
   }
 }
 
+TEST(SceneParse, DuplicateKeysDeepNestingAndHugeNumbersAreRejected) {
+  const auto rejection = [](const std::string& text) -> Rejection {
+    try {
+      parse_scene_text(text);
+    } catch (const ValidationError& e) {
+      return {e.path(), e.reason()};
+    }
+    ADD_FAILURE() << "accepted: " << text.substr(0, 100);
+    return {};
+  };
+  const Rejection twice = rejection(R"({"grains": {"count": 10}, "seed": 1, "seed": 2})");
+  EXPECT_EQ(twice.path, "/seed");
+  EXPECT_EQ(twice.reason, "duplicate key");
+  const Rejection deep =
+      rejection(R"({"grains": {"count": 10}, "name": )" + std::string(100000, '[') + "}");
+  EXPECT_EQ(deep.path.rfind("/name/0/0", 0), 0u);
+  EXPECT_EQ(deep.reason, "nested deeper than 64 levels");
+  const Rejection huge = rejection(R"({"grains": {"count": 10}, "seed": 1e999})");
+  EXPECT_EQ(huge.path, "");
+  EXPECT_EQ(huge.reason, "malformed JSON: number overflow parsing '1e999'");
+}
+
 TEST(SceneParse, DocumentMustBeAnObject) {
   expect_rejected(json::array(), "", "expected an object");
 }

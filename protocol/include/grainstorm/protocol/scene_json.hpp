@@ -26,7 +26,8 @@ class ValidationError : public std::runtime_error {
 // Parses and validates (types, ranges, unknown keys, then core::check for cross-field rules);
 // fills defaults and derived counts (layers -> count, time -> steps). Throws ValidationError.
 Scene parse_scene(const nlohmann::json& doc);
-// As above from text; malformed JSON is a ValidationError at path "".
+// As above from text, read by parse_json_text: malformed JSON is a ValidationError at path "",
+// a duplicate key or nesting too deep one at the pointer of the offending value.
 Scene parse_scene_text(std::string_view text);
 
 // The completed scene: every key with its value, defaults included. parse_scene(to_json(s)) == s.
