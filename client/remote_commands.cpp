@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "grainstorm/protocol/json_text.hpp"
 #include "grainstorm/protocol/rpc.hpp"
 #include "job_stream.hpp"
 #include "rpc_client.hpp"
@@ -93,9 +94,11 @@ int outcome(const std::string& state) {
 }
 
 void submit(const RemoteOptions& o) {
-  const json scene = json::parse(read_file(o.scene_file), nullptr, false);
-  if (scene.is_discarded()) {
-    std::cerr << "error: " << o.scene_file << ": malformed JSON\n";
+  json scene;
+  try {
+    scene = protocol::parse_json_text(read_file(o.scene_file));
+  } catch (const protocol::JsonTextError& e) {
+    std::cerr << "error: " << o.scene_file << ": " << e.what() << '\n';
     exit_with(kExitUsage);
   }
   RpcClient client(server_address(o.server));

@@ -7,6 +7,7 @@
 #include <istream>
 #include <stdexcept>
 
+#include "grainstorm/protocol/json_text.hpp"
 #include "grainstorm/protocol/rpc.hpp"
 
 namespace grainstorm::client {
@@ -51,7 +52,11 @@ json RpcClient::read_message() {
   std::istream in(&buffer_);
   std::string line;
   std::getline(in, line);
-  return json::parse(line);
+  try {
+    return protocol::parse_json_text(line);
+  } catch (const protocol::JsonTextError& e) {
+    throw std::runtime_error(std::string("grainstormd sent a line that is not JSON: ") + e.what());
+  }
 }
 
 json RpcClient::call(const std::string& method, json params) {

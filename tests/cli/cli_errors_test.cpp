@@ -25,6 +25,21 @@ TEST(CliBadScene, MalformedJson) {
   expect_rejected(R"({"grains": {"count": 10})", "error: (document): malformed JSON: parse error");
 }
 
+TEST(CliBadScene, NumbersBeyondADoubleAreMalformedJson) {
+  expect_rejected(R"({"grains": {"count": 10}, "seed": 1e999})",
+                  "error: (document): malformed JSON: number overflow parsing '1e999'\n");
+}
+
+TEST(CliBadScene, DuplicateKey) {
+  expect_rejected(R"({"grains": {"count": 10, "count": 11}})",
+                  "error: /grains/count: duplicate key\n");
+}
+
+TEST(CliBadScene, NestingTooDeep) {
+  const std::string deep = R"({"grains": {"count": 10}, "name": )" + std::string(200000, '[') + "}";
+  expect_rejected(deep.c_str(), "error: /name/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0");
+}
+
 TEST(CliBadScene, UnknownKey) {
   expect_rejected(R"({"grains": {"count": 10, "colour": "red"}})",
                   "error: /grains/colour: unknown key\n");
