@@ -5,6 +5,7 @@
 #include <exception>
 #include <utility>
 
+#include "grainstorm/protocol/json_text.hpp"
 #include "grainstorm/protocol/rpc.hpp"
 
 namespace grainstorm::server {
@@ -17,8 +18,21 @@ rpc::Error error_of(int code, std::string reason) {
   return rpc::Error(code, rpc::message_for(code), json{{"reason", std::move(reason)}});
 }
 
+rpc::Error limit_error(std::string reason, std::size_t limit) {
+  return rpc::Error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
+                    json{{"reason", std::move(reason)}, {"limit", limit}});
+}
+
+// Integers only: a number that does not fit 64 bits reads as a double and would come back
+// rounded, so the client could not match its answer.
 bool valid_id(const json& id) {
-  return id.is_string() || id.is_number() || id.is_null();
+  return id.is_string() || id.is_number_integer() || id.is_null();
+}
+
+json id_of(const json& message) {
+  return message.is_object() && message.contains("id") && valid_id(message.at("id"))
+             ? message.at("id")
+             : json();
 }
 
 // Why `message` is not a Request object, or an empty string when it is one.
@@ -28,7 +42,7 @@ std::string request_problem(const json& message) {
   if (!message.contains("method") || !message.at("method").is_string())
     return "\"method\" must be a string";
   if (message.contains("id") && !valid_id(message.at("id")))
-    return "\"id\" must be a string, a number or null";
+    return "\"id\" must be a string, an integer of at most 64 bits or null";
   for (const auto& [key, value] : message.items()) {
     if (key != "jsonrpc" && key != "method" && key != "params" && key != "id")
       return "unknown member \"" + key + "\"";
@@ -38,37 +52,66 @@ std::string request_problem(const json& message) {
 
 }  // namespace
 
+std::string encode(const json& message) {
+  return message.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 void Dispatcher::add(std::string name, Method method) {
   methods_.insert_or_assign(std::move(name), std::move(method));
 }
 
-std::optional<json> Dispatcher::handle_line(std::string_view line, Connection& caller) const {
-  json message = json::parse(line, nullptr, false);
-  if (message.is_discarded()) {
-    return rpc::error_response(nullptr, error_of(rpc::code::parse_error, "malformed JSON"));
+std::optional<std::string> Dispatcher::handle_line(std::string_view line,
+                                                   Connection& caller) const {
+  json message;
+  try {
+    message = protocol::parse_json_text(line);
+  } catch (const protocol::JsonTextError& e) {
+    json data{{"reason", e.reason()}};
+    if (!e.path().empty()) data["path"] = e.path();
+    const rpc::Error error(rpc::code::parse_error, rpc::message_for(rpc::code::parse_error), data);
+    return encode(rpc::error_response(nullptr, error));
   }
   if (message.is_array()) return handle_batch(message, caller);
-  return handle_message(message, caller);
+  auto response = handle_message(message, caller);
+  if (!response) return std::nullopt;
+  return encode(*response);
 }
 
-std::optional<json> Dispatcher::handle_batch(const json& batch, Connection& caller) const {
+std::optional<std::string> Dispatcher::handle_batch(const json& batch, Connection& caller) const {
   if (batch.empty()) {
-    return rpc::error_response(nullptr, error_of(rpc::code::invalid_request, "empty batch"));
+    return encode(
+        rpc::error_response(nullptr, error_of(rpc::code::invalid_request, "empty batch")));
   }
-  json responses = json::array();
+  if (batch.size() > limits_.max_batch) {
+    const auto error =
+        limit_error("a batch may hold at most " + std::to_string(limits_.max_batch) + " requests",
+                    limits_.max_batch);
+    return encode(rpc::error_response(nullptr, error));
+  }
+  // Encoded as they come: the text is a tenth of the memory of the answers as JSON values.
+  std::string answers;
   for (const json& message : batch) {
-    if (auto response = handle_message(message, caller)) responses.push_back(std::move(*response));
+    std::optional<json> response;
+    if (answers.size() < limits_.max_answer_bytes) {
+      response = handle_message(message, caller);
+    } else if (request_problem(message).empty() && message.contains("id")) {
+      const auto error = limit_error("the answers to this batch passed " +
+                                         std::to_string(limits_.max_answer_bytes) +
+                                         " bytes; this request was not run",
+                                     limits_.max_answer_bytes);
+      response = rpc::error_response(message.at("id"), error);
+    }
+    if (!response) continue;
+    answers += answers.empty() ? '[' : ',';
+    answers += encode(*response);
   }
-  if (responses.empty()) return std::nullopt;  // a batch of notifications gets no reply at all
-  return responses;
+  if (answers.empty()) return std::nullopt;  // a batch of notifications gets no reply at all
+  return answers + ']';
 }
 
 std::optional<json> Dispatcher::handle_message(const json& message, Connection& caller) const {
   if (const std::string problem = request_problem(message); !problem.empty()) {
-    const json id = message.is_object() && message.contains("id") && valid_id(message.at("id"))
-                        ? message.at("id")
-                        : json();
-    return rpc::error_response(id, error_of(rpc::code::invalid_request, problem));
+    return rpc::error_response(id_of(message), error_of(rpc::code::invalid_request, problem));
   }
   const bool notification = !message.contains("id");
   const json id = notification ? json() : message.at("id");
@@ -92,11 +135,12 @@ json Dispatcher::call(const json& message, Connection& caller) const {
   if (found == methods_.end()) {
     throw error_of(rpc::code::method_not_found, "no method \"" + name + "\"");
   }
-  const json params = message.value("params", json::object());
-  if (!params.is_object()) {
+  const auto params = message.find("params");
+  if (params == message.end()) return found->second(json::object(), caller);
+  if (!params->is_object()) {
     throw rpc::invalid_params("", "params must be an object (named parameters)");
   }
-  return found->second(params, caller);
+  return found->second(*params, caller);
 }
 
 }  // namespace grainstorm::server

@@ -54,7 +54,7 @@ int serve(gs::Options& options) {
 
   asio::io_context io;
   const asio::ip::tcp::endpoint endpoint(asio::ip::make_address(options.listen), options.port);
-  gs::Dispatcher dispatcher;
+  gs::Dispatcher dispatcher(options.dispatch);
   std::shared_ptr<gs::Listener> listener;
   const gs::MethodContext context{jobs, options, gs::read_token(options.token_file),
                                   [&listener] { return listener->connections(); }, gs::unix_now()};

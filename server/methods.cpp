@@ -75,6 +75,8 @@ json server_info(const MethodContext& ctx) {
            {{"max_connections", o.max_connections},
             {"queue", o.queue_capacity},
             {"max_line_bytes", o.session.max_line_bytes},
+            {"max_batch", o.dispatch.max_batch},
+            {"max_answer_bytes", o.dispatch.max_answer_bytes},
             {"stream_buffer_bytes", o.session.stream_buffer_bytes},
             {"max_watches", o.session.max_watches},
             {"max_grains", o.jobs.max_grains},

@@ -30,6 +30,13 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--max-line-bytes", o.session.max_line_bytes, "Longest request line accepted")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30))
       ->capture_default_str();
+  app.add_option("--max-batch", o.dispatch.max_batch, "Requests in one batch at most")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-answer-bytes", o.dispatch.max_answer_bytes,
+                 "Answers to one batch at most; its later requests are refused (-32004)")
+      ->check(CLI::Range(std::size_t{4096}, std::size_t{1} << 30))
+      ->capture_default_str();
   app.add_option("--stream-buffer-bytes", o.session.stream_buffer_bytes,
                  "Bytes queued to one slow client before its frames are dropped (job.gap)")
       ->check(CLI::Range(std::size_t{4096}, std::size_t{1} << 30))

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 
+#include "dispatcher.hpp"
 #include "job_manager.hpp"
 #include "session.hpp"
 
@@ -21,6 +22,7 @@ struct Options {
   std::size_t max_connections = 256;
   std::size_t queue_capacity = 1000;
   SessionLimits session;
+  DispatchLimits dispatch;
   JobLimits jobs;
   std::string log_level = "info";
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <limits>
 
 #include "grainstorm/protocol/rpc.hpp"
 
@@ -13,6 +14,15 @@ namespace rpc = protocol::rpc;
 
 std::string pointer(std::string_view key) {
   return "/" + std::string(key);
+}
+
+// nlohmann keeps non-negative integers unsigned; one above the int64 range would wrap if read as
+// an int64 (2^64 - 1 as -1), so it is out of range instead.
+std::optional<std::int64_t> as_int64(const json& value) {
+  if (!value.is_number_unsigned()) return value.get<std::int64_t>();
+  const auto u = value.get<std::uint64_t>();
+  if (u > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) return std::nullopt;
+  return static_cast<std::int64_t>(u);
 }
 
 }  // namespace
@@ -56,12 +66,12 @@ std::optional<std::int64_t> Params::optional_int(std::string_view key, std::int6
   const json* value = find(key);
   if (value == nullptr) return std::nullopt;
   if (!value->is_number_integer()) throw rpc::invalid_params(pointer(key), "expected an integer");
-  const auto n = value->get<std::int64_t>();
-  if (n < min || n > max) {
+  const std::optional<std::int64_t> n = as_int64(*value);
+  if (!n || *n < min || *n > max) {
     throw rpc::invalid_params(
         pointer(key), "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
   }
-  return n;
+  return *n;
 }
 
 bool valid_job_id(std::string_view id) {

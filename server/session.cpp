@@ -19,16 +19,16 @@ using nlohmann::json;
 // Frames read from the store per step of a replay; between steps the outbox drains.
 constexpr std::int64_t kReplayChunk = 64;
 
-SharedLine encode(const json& message) {
-  return std::make_shared<const std::string>(
-      message.dump(-1, ' ', false, json::error_handler_t::replace) + "\n");
+SharedLine line_of(std::string text) {
+  text += '\n';
+  return std::make_shared<const std::string>(std::move(text));
 }
 
 SharedLine oversize_error(std::size_t limit) {
   const rpc::Error error(
       rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
       json{{"reason", "line longer than " + std::to_string(limit) + " bytes"}, {"limit", limit}});
-  return encode(rpc::error_response(nullptr, error));
+  return line_of(encode(rpc::error_response(nullptr, error)));
 }
 
 }  // namespace
@@ -82,7 +82,7 @@ void Session::handle_line(std::string_view line, bool oversize) {
     send(oversize_error(framer_.limit()));
     return;
   }
-  if (auto response = dispatcher_.handle_line(line, *this)) send(encode(*response));
+  if (auto response = dispatcher_.handle_line(line, *this)) send(line_of(std::move(*response)));
 }
 
 void Session::send(SharedLine line) {
