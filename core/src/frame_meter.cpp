@@ -51,7 +51,7 @@ ChargeStats charge_stats(const GrainState& g, const Output& out) {
 
 std::vector<double> solids_fraction(const GrainState& g, const Scene& s) {
   const double h = s.output.profile_slice;
-  const auto slices = static_cast<std::size_t>(std::ceil(s.output.profile_height / h - 1e-9));
+  const auto slices = static_cast<std::size_t>(profile_slices(s.output));
   std::vector<double> phi(slices, 0.0);
   for (std::int64_t i = 0; i < g.active; ++i) {
     const double r = g.radius[i];

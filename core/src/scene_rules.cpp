@@ -6,6 +6,7 @@
 #include "contact_law.hpp"
 #include "grainstorm/scene.hpp"
 #include "initial_state.hpp"
+#include "scene_budget.hpp"
 #include "timestep_limit.hpp"
 
 namespace grainstorm {
@@ -103,7 +104,8 @@ Derived derive(const Scene& s) {
 std::vector<SceneProblem> check(const Scene& s) {
   std::vector<SceneProblem> problems;
   check_prerequisites(s, problems);
-  check_box(s, derive(s), problems);
+  if (check_extent(s, derive(s), problems)) check_box(s, derive(s), problems);
+  check_output_budget(s, problems);
   check_run(s, problems);
   check_timestep(s, derive(s), problems);
   return problems;

@@ -101,7 +101,9 @@ void Simulation::advance(std::int64_t steps) {
 
 Frame Simulation::frame() {
   impl_->guard->check(impl_->world);  // before measuring resets the overlap window
-  return measure_frame(impl_->world, impl_->next_seq++);
+  Frame f = measure_frame(impl_->world, impl_->next_seq++);
+  StabilityGuard::check_frame(f);
+  return f;
 }
 
 Summary Simulation::run(Observer& observer) {

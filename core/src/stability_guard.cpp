@@ -79,7 +79,33 @@ WorstOverlap worst_wall(const World& w) {
   return worst;
 }
 
+// The first value of `values` that is not finite, if any.
+const double* first_non_finite(const std::vector<double>& values) {
+  const auto it =
+      std::find_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); });
+  return it == values.end() ? nullptr : &*it;
+}
+
 }  // namespace
+
+void StabilityGuard::check_frame(const Frame& f) {
+  const auto fail = [&](const std::string& what, double value) {
+    throw SimulationFailure(SimulationFailure::Kind::non_finite, f.step, -1,
+                            "non-finite " + what + " (" + fmt(value) + ")");
+  };
+  const std::pair<const char*, double> scalars[] = {{"time", f.time},
+                                                    {"kinetic energy", f.kinetic_energy},
+                                                    {"bed height", f.bed_height},
+                                                    {"largest overlap", f.max_overlap}};
+  for (const auto& [what, value] : scalars) {
+    if (!std::isfinite(value)) fail(what, value);
+  }
+  if (const double* v = first_non_finite(f.phi)) fail("solids fraction", *v);
+  if (!f.charge) return;
+  if (!std::isfinite(f.charge->mean)) fail("mean charge", f.charge->mean);
+  if (!std::isfinite(f.charge->mean_abs)) fail("mean |charge|", f.charge->mean_abs);
+  if (const double* v = first_non_finite(f.charge->histogram.edges)) fail("histogram edge", *v);
+}
 
 StabilityGuard::StabilityGuard(const World& w)
     : overlap_bound_(0.5 * smallest_diameter(w)), largest_bound_(0.5 * w.derived.max_diameter) {

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 
+#include "grainstorm/frame.hpp"
 #include "world.hpp"
 
 namespace grainstorm {
@@ -29,6 +30,9 @@ class StabilityGuard {
   }
   // Throws SimulationFailure when the state is broken.
   void check(const World& w) const;
+  // Throws SimulationFailure (non-finite) when a frame measured a value that is not finite: a
+  // finite state can still overflow what is measured of it (a speed of 1e300 squares to inf).
+  static void check_frame(const Frame& frame);
 
   // How far a centre may be from the domain before it counts as escaped (see the constructor).
   static constexpr double kOpenCeiling = 1.0e4;

@@ -40,6 +40,16 @@ TEST(CliBadScene, NestingTooDeep) {
   expect_rejected(deep.c_str(), "error: /name/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0");
 }
 
+// Scenes that validated and then crashed the run: each is an invalid scene now.
+TEST(CliBadScene, OutputAndBoxBeyondTheBudget) {
+  expect_rejected(R"({"grains": {"count": 10}, "output": {"profile_slice": 1e-20}})",
+                  "error: /output/profile_slice: gives 3e+21 slices up to profile_height");
+  expect_rejected(R"({"grains": {"count": 10}, "output": {"profile_height": 1e20}})",
+                  "error: /output/profile_slice: gives 1e+20 slices");
+  expect_rejected(R"({"grains": {"count": 10}, "box": {"x": 1e5, "y": 1e5}})",
+                  "error: /box/x: holds ");
+}
+
 TEST(CliBadScene, UnknownKey) {
   expect_rejected(R"({"grains": {"count": 10, "colour": "red"}})",
                   "error: /grains/colour: unknown key\n");

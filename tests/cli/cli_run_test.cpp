@@ -77,7 +77,7 @@ TEST(CliRun, SigintStopsAtAStepBoundaryAndKeepsTheResults) {
   Scratch scratch;
   const auto file = scratch.write("scene.json", R"({
     "grains": {"count": 200}, "effects": {"gravity": {}},
-    "run": {"steps": 1000000000}, "output": {"every": 20}})");
+    "run": {"steps": 1000000000}, "output": {"every": 1000}})");
   const pid_t pid =
       start(scratch, {"run", file.string(), "--out", (scratch.dir() / "res").string()});
   const bool produced = wait_for_frames(scratch);

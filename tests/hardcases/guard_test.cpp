@@ -71,6 +71,23 @@ TEST(RunGuard, NonFiniteVelocityStopsTheRun) {
   }
 }
 
+TEST(RunGuard, AFiniteStateWhoseMeasurementOverflowsStopsTheRunAtItsFrame) {
+  Scene s = two_grains();
+  s.grains.initial[1].vel = {1e300, 0, 0};  // finite, but its kinetic energy is not
+  s.output.every = 100;
+  try {
+    Simulation sim(s);
+    sim.advance(100);
+    sim.frame();
+    FAIL() << "no failure";
+  } catch (const SimulationFailure& e) {
+    EXPECT_EQ(e.kind(), SimulationFailure::Kind::non_finite);
+    EXPECT_EQ(e.step(), 100);
+    EXPECT_NE(std::string(e.what()).find("non-finite kinetic energy (inf)"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(RunGuard, OverlapBeyondHalfTheSmallestDiameterStopsTheRun) {
   Scene s = two_grains();
   s.grains.initial[1].pos = {3.4, 5, 5};  // 60 % d overlap

@@ -128,6 +128,19 @@ struct SceneProblem {
 };
 std::vector<SceneProblem> check(const Scene& scene);
 
+// Bounds check() holds every scene to, so that what a run allocates and writes per frame stays
+// within a budget fixed in advance: nothing that validates can exhaust memory or overflow an index.
+inline constexpr double kMaxBoxSide = 1.0e6;        // box.x, box.y, in d
+inline constexpr double kMaxGridColumns = 1 << 20;  // lateral cells of the neighbour grid (8 MiB)
+inline constexpr double kMaxSkin = 2.0;             // run.skin, in d: neighbours grow as its cube
+inline constexpr double kMaxProfileSlices = 100000;
+// Frames after warm-up x (profile slices + 4): what the run averages keep (1 GiB of doubles).
+inline constexpr double kMaxAveragedSamples = 1 << 27;
+
+// Slices of the solids-fraction profile, ceil(profile_height / profile_slice); a double, so that
+// any scene's count compares with kMaxProfileSlices.
+double profile_slices(const Output& output);
+
 // Names of the effects a scene composes, in the order they act; the summary lists them.
 std::vector<std::string> active_effects(const Scene& scene);
 
