@@ -2,9 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <random>
 #include <utility>
 
+#include "grainstorm/protocol/frame_json.hpp"
 #include "grainstorm/protocol/rpc.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 #include "job_runner.hpp"
@@ -66,6 +68,15 @@ Scene JobManager::validate(const json& scene) const {
   Scene parsed = parse_scene_param(scene);
   check_limit(parsed.grains.count, limits_.max_grains, "/scene/grains/count", "grains");
   check_limit(parsed.run.steps, limits_.max_steps, "/scene/run/steps", "steps");
+  check_limit(parsed.run.threads, limits_.max_threads, "/scene/run/threads", "threads");
+  const std::int64_t frame_bytes = protocol::frame_bytes_bound(parsed);
+  check_limit(frame_bytes, limits_.max_frame_bytes, "/scene/output",
+              "bytes per frame (histogram_bins and profile slices)");
+  // In double: flags may raise both factors far enough to overflow an int64.
+  const double job_bytes =
+      static_cast<double>(frame_bytes) * static_cast<double>(protocol::frame_count_bound(parsed));
+  check_limit(static_cast<std::int64_t>(std::min(job_bytes, 9e18)), limits_.max_job_bytes,
+              "/scene/output/every", "bytes of frames in all (steps / every frames)");
   return parsed;
 }
 

@@ -23,6 +23,11 @@ namespace grainstorm::server {
 struct JobLimits {
   std::int64_t max_grains = 100000;
   std::int64_t max_steps = 100000000;
+  std::int64_t max_threads = 0;  // run.threads; 0 until main() sets the hardware threads
+  // Bounds of protocol::frame_bytes_bound, and of it times frame_count_bound: what one frame may
+  // cost each watcher's buffer, and what one job may write to the store.
+  std::int64_t max_frame_bytes = 1 << 20;
+  std::int64_t max_job_bytes = std::int64_t{1} << 30;
 };
 
 class JobManager {

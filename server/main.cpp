@@ -44,7 +44,9 @@ void join(std::vector<std::thread>& threads) {
 }
 
 int serve(gs::Options& options) {
-  if (options.workers == 0) options.workers = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  if (options.workers == 0) options.workers = cores;
+  if (options.jobs.max_threads == 0) options.jobs.max_threads = cores;
   std::filesystem::create_directories(options.data);
   gs::JobStore store(options.data);
   gs::FrameHub hub;

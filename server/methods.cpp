@@ -80,7 +80,10 @@ json server_info(const MethodContext& ctx) {
             {"stream_buffer_bytes", o.session.stream_buffer_bytes},
             {"max_watches", o.session.max_watches},
             {"max_grains", o.jobs.max_grains},
-            {"max_steps", o.jobs.max_steps}}}};
+            {"max_steps", o.jobs.max_steps},
+            {"max_job_threads", o.jobs.max_threads},
+            {"max_frame_bytes", o.jobs.max_frame_bytes},
+            {"max_job_bytes", o.jobs.max_job_bytes}}}};
 }
 
 json submit(const MethodContext& ctx, const json& params) {

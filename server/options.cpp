@@ -50,6 +50,18 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--max-steps", o.jobs.max_steps, "Longest run accepted, in steps")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--max-job-threads", o.jobs.max_threads,
+                 "Largest run.threads accepted (0: the hardware threads)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-frame-bytes", o.jobs.max_frame_bytes,
+                 "Largest frame a scene may produce, by its histogram bins and profile slices")
+      ->check(CLI::Range(std::int64_t{4096}, std::int64_t{1} << 30))
+      ->capture_default_str();
+  app.add_option("--max-job-bytes", o.jobs.max_job_bytes,
+                 "Most bytes of frames one job may store (frames x their largest size)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();

@@ -30,7 +30,22 @@ json averages_json(const Summary& s) {
   return j;
 }
 
+// The longest number nlohmann writes, with its separator: -1.2345678901234567e-308, or an int64.
+constexpr std::int64_t kNumberBytes = 25;
+// The scalars of a frame and every key, with room to spare.
+constexpr std::int64_t kFixedBytes = 40 * kNumberBytes;
+
 }  // namespace
+
+std::int64_t frame_bytes_bound(const Scene& scene) {
+  const auto slices = static_cast<std::int64_t>(profile_slices(scene.output));
+  const std::int64_t bins = scene.effects.charging ? scene.output.histogram_bins : 0;
+  return kFixedBytes + kNumberBytes * (slices + 2 * bins + 1);
+}
+
+std::int64_t frame_count_bound(const Scene& scene) {
+  return scene.run.steps / scene.output.every + 1;
+}
 
 nlohmann::json to_json(const Frame& frame) {
   json j{{"seq", frame.seq},

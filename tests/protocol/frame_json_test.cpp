@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace grainstorm::protocol {
 namespace {
 
@@ -99,6 +101,30 @@ TEST(SummaryJson, UnchargedRunHasNoChargeAverages) {
   EXPECT_FALSE(j["averages"].contains("mean_abs_charge"));
   EXPECT_FALSE(j["averages"].contains("mean_charge"));
   EXPECT_FALSE(j["last"].contains("charge"));
+}
+
+// Every value as long as nlohmann writes any: the longest frame a scene can have.
+TEST(FrameJson, FrameBytesBoundHoldsForTheLongestNumbers) {
+  Scene scene;
+  scene.effects.charging = Charging{};
+  scene.output.histogram_bins = 1000;
+  scene.output.profile_slice = 0.01;  // 3000 slices
+  scene.run.steps = 10000;
+  scene.output.every = 7;
+  const double longest = -1.2345678901234567e-308;
+  const std::int64_t widest = std::numeric_limits<std::int64_t>::min();
+  Frame f;
+  f.seq = f.step = f.grains = f.waiting = f.levitated = f.collisions = f.floor_hits = widest;
+  f.removed = widest;
+  f.time = f.max_overlap = f.kinetic_energy = f.bed_height = longest;
+  f.phi.assign(3000, longest);
+  f.charge = ChargeStats{
+      longest, longest,
+      Histogram{std::vector<double>(1001, longest), std::vector<std::int64_t>(1000, widest)}};
+  const auto bytes = static_cast<std::int64_t>(to_json(f).dump().size());
+  EXPECT_LE(bytes, frame_bytes_bound(scene));
+  EXPECT_GT(bytes, frame_bytes_bound(scene) * 9 / 10);  // and not much looser than that
+  EXPECT_EQ(frame_count_bound(scene), 1428 + 1);        // 1428 every 7 steps, one at the last step
 }
 
 }  // namespace

@@ -13,4 +13,9 @@ nlohmann::json to_json(const Frame& frame);
 // Includes the completed scene under "scene".
 nlohmann::json to_json(const Summary& summary, const Scene& scene);
 
+// An upper bound on the bytes of to_json(frame).dump() for any frame of `scene`, and on the number
+// of frames a run of it writes: what the daemon checks a scene against before it stores a frame.
+std::int64_t frame_bytes_bound(const Scene& scene);
+std::int64_t frame_count_bound(const Scene& scene);
+
 }  // namespace grainstorm::protocol
