@@ -7,7 +7,10 @@ add_executable(server_unit_tests
   job_store_test.cpp)
 target_link_libraries(server_unit_tests PRIVATE grainstorm_server GTest::gtest_main
                       grainstorm_warnings)
-gtest_discover_tests(server_unit_tests PROPERTIES LABELS "unit;server")
+# Listed from the sources (not discovered), so that each test can carry both labels: discovery
+# splits a list of labels into separate properties.
+gtest_add_tests(TARGET server_unit_tests TEST_LIST server_unit_test_names)
+set_tests_properties(${server_unit_test_names} PROPERTIES LABELS "unit;server")
 
 add_executable(server_daemon_tests
   daemon.cpp
