@@ -1,6 +1,6 @@
-// grainstorm submit | watch | info | status | list | cancel | result, against --server HOST:PORT
-// (or $GRAINSTORM_SERVER). Exit status: 0 ok (for submit --watch and watch: the job succeeded), 2
-// usage or invalid scene, 1 anything else.
+// grainstorm submit | watch | info | status | list | cancel | delete | result, against --server
+// HOST:PORT (or $GRAINSTORM_SERVER). Exit status: 0 ok (for submit --watch and watch: the job
+// succeeded), 2 usage or invalid scene, 1 anything else.
 #include "remote_commands.hpp"
 
 #include <cstdio>
@@ -134,16 +134,28 @@ void status(const RemoteOptions& o) {
   print(o, RpcClient(server_address(o.server)).call("job.status", {{"id", o.id}}));
 }
 
+// Every page of the listing, newest first.
 void list(const RemoteOptions& o) {
+  RpcClient client(server_address(o.server));
   json params = json::object();
   if (!o.state.empty()) params["state"] = o.state;
-  const json listed = RpcClient(server_address(o.server)).call("job.list", params);
-  for (const json& job : listed.at("jobs")) print(o, job);
+  for (;;) {
+    const json page = client.call("job.list", params);
+    for (const json& job : page.at("jobs")) print(o, job);
+    if (page.value("next", json()).is_null()) return;
+    params["before"] = page.at("next");
+  }
 }
 
 void cancel(const RemoteOptions& o) {
   const json params = with_token({{"id", o.id}}, o);
   print(o, RpcClient(server_address(o.server)).call("job.cancel", params));
+}
+
+void remove(const RemoteOptions& o) {
+  const json params = with_token({{"id", o.id}}, o);
+  const json r = RpcClient(server_address(o.server)).call("job.delete", params);
+  if (o.json) std::cout << r.dump() << '\n';
 }
 
 void result(const RemoteOptions& o) {
@@ -205,6 +217,9 @@ void add_remote_commands(CLI::App& app) {
   CLI::App* c = add(app, "cancel", "Cancel a queued or running job", o, cancel);
   c->add_option("id", o->id, "Job id")->required();
   add_token_option(c, *o);
+  CLI::App* d = add(app, "delete", "Delete a finished job, its frames and summary", o, remove);
+  d->add_option("id", o->id, "Job id")->required();
+  add_token_option(d, *o);
   add(app, "result", "Print a finished job's summary; exit 0 only if it succeeded", o, result)
       ->add_option("id", o->id, "Job id")
       ->required();

@@ -35,6 +35,12 @@ void check_limit(std::int64_t value, std::int64_t limit, const char* path, const
                         {"limit", limit}});
 }
 
+rpc::Error store_full(const StoreFull& e, const std::string& what) {
+  return rpc::Error(rpc::code::store_full, rpc::message_for(rpc::code::store_full),
+                    json{{"reason", "the job store has no room (" + std::string(e.what()) + "); " +
+                                        what + "; try again once there is room"}});
+}
+
 }  // namespace
 
 // Stores and fans out the frames of one run; frames are encoded once for all watchers.
@@ -43,8 +49,11 @@ class JobManager::Hooks final : public RunHooks {
   Hooks(JobManager& manager, std::string id, Running& running)
       : manager_(manager), id_(std::move(id)), running_(running) {}
 
+  // A frame is streamed only once it is stored. One that cannot be stored before the job is
+  // cancelled or the daemon stops is dropped: the run stops at its next step anyway.
   void on_frame(std::int64_t seq, std::int64_t step, std::string frame_json) override {
-    manager_.store_.add_frame(id_, seq, step, frame_json);
+    const auto store = [&] { manager_.store_.add_frame(id_, seq, step, frame_json); };
+    if (!manager_.persist(id_, JobState::running, store, [this] { return should_stop(); })) return;
     manager_.hub_.publish_frame(id_, seq, frame_line(id_, frame_json));
   }
   bool should_stop() override { return running_.cancel || manager_.stopping_; }
@@ -55,13 +64,30 @@ class JobManager::Hooks final : public RunHooks {
   Running& running_;
 };
 
-JobManager::JobManager(JobStore& store, FrameHub& hub, JobQueue& queue, JobLimits limits)
-    : store_(store), hub_(hub), queue_(queue), limits_(limits), next_order_(store.next_order()) {}
+JobManager::JobManager(JobStore& store, FrameHub& hub, JobQueue& queue, JobLimits limits,
+                       JobPolicy policy)
+    : store_(store),
+      hub_(hub),
+      queue_(queue),
+      limits_(limits),
+      policy_(policy),
+      next_order_(store.next_order()) {}
 
+// A store too full to record the recovery still comes up: its jobs are queued from what it says,
+// and the first write that finds room records them as they go.
 void JobManager::recover() {
-  const auto jobs = store_.recover();
+  try {
+    for (const std::string& id : store_.recover(policy_.max_crashes, unix_now())) {
+      spdlog::error("job {} failed: the daemon died {} time(s) while running it", id,
+                    policy_.max_crashes);
+    }
+  } catch (const StoreFull& e) {
+    spdlog::error("cannot record the recovery ({}); queuing the unfinished jobs anyway", e.what());
+  }
+  const auto jobs = store_.unfinished();
   for (const JobRecord& job : jobs) queue_.restore({job.id, job.priority, job.order});
   if (!jobs.empty()) spdlog::info("recovered {} queued job(s) from the store", jobs.size());
+  apply_retention();
 }
 
 Scene JobManager::validate(const json& scene) const {
@@ -102,7 +128,11 @@ JobManager::Submission JobManager::submit(const json& scene, int priority,
                                          std::to_string(queue_.capacity()) + " jobs"}});
   }
   job.order = next_order_++;
-  store_.insert(job);
+  try {
+    store_.insert(job);
+  } catch (const StoreFull& e) {
+    throw store_full(e, "nothing was queued");
+  }
   queue_.push({job.id, job.priority, job.order});
   spdlog::info("job {} queued ({}, priority {})", job.id, job.name, job.priority);
   return {std::move(job), true};
@@ -130,8 +160,9 @@ std::string JobManager::new_id() {
   }
 }
 
-JobRecord JobManager::get(std::string_view id) const {
-  auto job = store_.find(id);
+namespace {
+
+JobRecord known(std::optional<JobRecord> job, std::string_view id) {
   if (!job) {
     throw rpc::Error(rpc::code::unknown_job, rpc::message_for(rpc::code::unknown_job),
                      json{{"path", "/id"}, {"reason", "no job \"" + std::string(id) + "\""}});
@@ -139,11 +170,32 @@ JobRecord JobManager::get(std::string_view id) const {
   return std::move(*job);
 }
 
+}  // namespace
+
+JobRecord JobManager::get(std::string_view id) const {
+  return known(store_.status(id), id);
+}
+
+JobRecord JobManager::get_with_texts(std::string_view id) const {
+  return known(store_.find(id), id);
+}
+
 JobRecord JobManager::cancel(std::string_view id) {
   const JobRecord job = get(id);
   if (is_terminal(job.state)) return job;
-  if (queue_.remove(id)) {
-    finish(job.id, JobState::cancelled, "", "");
+  // Out of the queue before the store says cancelled, so that no worker starts it meanwhile; back
+  // in its place if the store cannot say so, so that it still runs.
+  if (const auto queued = queue_.take(id)) {
+    try {
+      store_.finish(job.id, JobState::cancelled, unix_now(), "", "");
+    } catch (const StoreFull& e) {
+      queue_.restore(*queued);
+      throw store_full(e, "the job was not cancelled and stays queued");
+    } catch (...) {
+      queue_.restore(*queued);
+      throw;
+    }
+    hub_.publish_state(job.id, JobState::cancelled, state_line(job.id, JobState::cancelled, ""));
     spdlog::info("job {} cancelled while queued", job.id);
   } else {
     std::lock_guard lock(running_mutex_);
@@ -152,14 +204,38 @@ JobRecord JobManager::cancel(std::string_view id) {
   return get(id);
 }
 
+void JobManager::remove(std::string_view id) {
+  const JobRecord job = get(id);
+  if (!is_terminal(job.state)) {
+    throw rpc::Error(
+        rpc::code::job_not_finished, rpc::message_for(rpc::code::job_not_finished),
+        json{{"path", "/id"},
+             {"reason", "job is " + std::string(to_string(job.state)) + ": cancel it first"},
+             {"state", to_string(job.state)}});
+  }
+  try {
+    if (!store_.remove(id)) get(id);  // deleted meanwhile: unknown now
+  } catch (const StoreFull& e) {
+    throw store_full(e, "the job was not deleted");
+  }
+  spdlog::info("job {} deleted", job.id);
+}
+
+std::optional<std::string> JobManager::paused(std::string_view id) const {
+  std::lock_guard lock(running_mutex_);
+  const auto it = running_.find(id);
+  return it == running_.end() ? std::nullopt : it->second->paused;
+}
+
 void JobManager::work() {
   std::shared_ptr<Running> running;
   while (auto job = queue_.pop([&](const QueuedJob& j) { running = claim(j); })) {
     try {
-      run(*job, running);
+      run(*job, *running);
     } catch (const std::exception& e) {
-      spdlog::error("job {}: {}", job->id, e.what());
-      finish(job->id, JobState::failed, e.what(), "");
+      fail(job->id, e.what());
+    } catch (...) {
+      fail(job->id, "the run threw something that is not a std::exception");
     }
     std::lock_guard lock(running_mutex_);
     running_.erase(job->id);
@@ -173,12 +249,15 @@ std::shared_ptr<JobManager::Running> JobManager::claim(const QueuedJob& job) {
   return running;
 }
 
-void JobManager::run(const QueuedJob& queued, const std::shared_ptr<Running>& running) {
-  const JobRecord job = get(queued.id);
-  store_.start(job.id, unix_now());
+void JobManager::run(const QueuedJob& queued, Running& running) {
+  const JobRecord job = get_with_texts(queued.id);
+  const auto stopping = [this] { return stopping_.load(); };
+  // Not started before the daemon stops: still queued in the store, the next start runs it.
+  const auto start = [&] { store_.start(job.id, unix_now()); };
+  if (!persist(job.id, JobState::queued, start, stopping)) return;
   hub_.publish_state(job.id, JobState::running, state_line(job.id, JobState::running, ""));
   spdlog::info("job {} running (attempt {})", job.id, job.attempts + 1);
-  Hooks hooks(*this, job.id, *running);
+  Hooks hooks(*this, job.id, running);
   const RunOutcome outcome = run_scene(job.scene, hooks);
   switch (outcome.end) {
     case RunOutcome::End::completed:
@@ -188,21 +267,78 @@ void JobManager::run(const QueuedJob& queued, const std::shared_ptr<Running>& ru
       finish(job.id, JobState::failed, outcome.error, "");
       break;
     case RunOutcome::End::stopped:
-      if (running->cancel) {
+      if (running.cancel) {
         finish(job.id, JobState::cancelled, "", outcome.summary);
-      } else {
-        store_.requeue(job.id);  // the daemon is stopping; the next start runs it again
+      } else if (persist(
+                     job.id, JobState::running, [&] { store_.requeue(job.id); }, stopping)) {
         spdlog::info("job {} stopped by shutdown, re-queued", job.id);
       }
       break;
   }
 }
 
+// The end of a job is announced only once the store holds it. If the daemon stops before the
+// store has room for it, the job stays running there and the next start runs it again.
 void JobManager::finish(const std::string& id, JobState state, const std::string& error,
                         const std::string& summary) {
-  store_.finish(id, state, unix_now(), error, summary);
+  const auto write = [&] { store_.finish(id, state, unix_now(), error, summary); };
+  if (!persist(id, JobState::running, write, [this] { return stopping_.load(); })) {
+    spdlog::warn("job {}: no room to record that it {}; the next start runs it again", id,
+                 to_string(state));
+    return;
+  }
   hub_.publish_state(id, state, state_line(id, state, error));
   spdlog::info("job {} {}{}{}", id, to_string(state), error.empty() ? "" : ": ", error);
+  apply_retention();
+}
+
+// What the store itself refuses (a damaged page) is logged: the worker goes on to the next job.
+void JobManager::fail(const std::string& id, const std::string& why) {
+  spdlog::error("job {}: {}", id, why);
+  try {
+    finish(id, JobState::failed, why, "");
+  } catch (const std::exception& e) {
+    spdlog::error("job {}: its failure could not be recorded either: {}", id, e.what());
+  }
+}
+
+// While the store is full the job waits, paused, which its status and its watchers are told;
+// each commit elsewhere (a deletion makes room) or policy_.store_retry tries the write again.
+bool JobManager::persist(const std::string& id, JobState state, const std::function<void()>& write,
+                         const std::function<bool()>& give_up) {
+  for (bool paused = false;; store_.wait_for_commit(policy_.store_retry)) {
+    try {
+      write();
+      if (paused) set_paused(id, state, std::nullopt);
+      return true;
+    } catch (const StoreFull& e) {
+      if (!paused) set_paused(id, state, std::string("waiting for room in the store: ") + e.what());
+      paused = true;
+    }
+    if (give_up()) return false;
+  }
+}
+
+void JobManager::set_paused(const std::string& id, JobState state,
+                            std::optional<std::string> reason) {
+  {
+    std::lock_guard lock(running_mutex_);
+    if (const auto it = running_.find(id); it != running_.end()) it->second->paused = reason;
+  }
+  hub_.publish_state(id, state,
+                     reason ? paused_line(id, state, *reason) : state_line(id, state, ""));
+  if (reason) spdlog::warn("job {} paused: {}", id, *reason);
+}
+
+void JobManager::apply_retention() {
+  if (policy_.keep_finished <= 0) return;
+  try {
+    if (const auto pruned = store_.prune(policy_.keep_finished); pruned > 0) {
+      spdlog::info("deleted {} finished job(s) beyond the {} kept", pruned, policy_.keep_finished);
+    }
+  } catch (const std::exception& e) {
+    spdlog::warn("retention: {}", e.what());
+  }
 }
 
 void JobManager::stop() {

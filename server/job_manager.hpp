@@ -1,9 +1,11 @@
-// The job life cycle: submission (idempotent by id), the queue, cancellation, and running jobs
-// on worker threads with their frames stored and fanned out.
+// The job life cycle: submission (idempotent by id), the queue, cancellation, deletion and
+// retention, and running jobs on worker threads with their frames stored and fanned out.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -30,11 +32,21 @@ struct JobLimits {
   std::int64_t max_job_bytes = std::int64_t{1} << 30;
 };
 
+struct JobPolicy {
+  // A job found running at start this many times (the daemon died under it each time) is failed
+  // instead of being run again: a job that kills the daemon must not do so forever.
+  int max_crashes = 3;
+  std::int64_t keep_finished = 1000;  // finished jobs kept, the latest to finish; 0: all
+  // While the store is full, a paused job tries its write again this often (and on any commit).
+  std::chrono::milliseconds store_retry{1000};
+};
+
 class JobManager {
  public:
-  JobManager(JobStore& store, FrameHub& hub, JobQueue& queue, JobLimits limits);
+  JobManager(JobStore& store, FrameHub& hub, JobQueue& queue, JobLimits limits, JobPolicy policy);
 
-  // Queues what the store holds as queued, and what a dead daemon left running.
+  // Queues what the store holds as queued and what a dead daemon left running (failing those
+  // that reached max_crashes), and applies the retention.
   void recover();
 
   // Parses a scene param and checks it against the limits; throws protocol::rpc::Error with
@@ -45,13 +57,20 @@ class JobManager {
     JobRecord job;
     bool created = false;  // false: the id existed with the same scene (an idempotent retry)
   };
-  // Throws protocol::rpc::Error: invalid scene (-32602), limits, queue full, id conflict.
+  // Throws protocol::rpc::Error: invalid scene (-32602), limits, queue full, id conflict, store
+  // full.
   Submission submit(const nlohmann::json& scene, int priority, std::optional<std::string> id);
-  JobRecord get(std::string_view id) const;  // throws unknown job
-  // Queued: removed and cancelled at once; running: stops at its next step boundary.
+  JobRecord get(std::string_view id) const;  // without scene and summary; throws unknown job
+  JobRecord get_with_texts(std::string_view id) const;
+  // Queued: removed and cancelled at once (or, if the store cannot record it, left queued and an
+  // error); running: stops at its next step boundary.
   JobRecord cancel(std::string_view id);
+  // Deletes a finished job and its frames; throws unknown job, job not finished, store full.
+  void remove(std::string_view id);
+  // Why a running job is paused (it waits for room in the store); nullopt when it is not.
+  std::optional<std::string> paused(std::string_view id) const;
 
-  // A worker thread's loop: runs jobs until stop().
+  // A worker thread's loop: runs jobs until stop(). Nothing a job does ends the loop.
   void work();
   // Closes the queue and stops running jobs at their next step boundary; they go back to the
   // queue (in the store), so the next start runs them again.
@@ -66,20 +85,29 @@ class JobManager {
  private:
   struct Running {
     std::atomic<bool> cancel{false};
+    std::optional<std::string> paused;  // guarded by running_mutex_
   };
   class Hooks;
 
   JobRecord make_record(const nlohmann::json& scene, int priority, std::string id) const;
   std::string new_id();
   std::shared_ptr<Running> claim(const QueuedJob& job);
-  void run(const QueuedJob& job, const std::shared_ptr<Running>& running);
+  void run(const QueuedJob& job, Running& running);
   void finish(const std::string& id, JobState state, const std::string& error,
               const std::string& summary);
+  void fail(const std::string& id, const std::string& why);
+  // Runs `write` until it commits, the job paused in `state` while the store is full; false once
+  // `give_up` says so first.
+  bool persist(const std::string& id, JobState state, const std::function<void()>& write,
+               const std::function<bool()>& give_up);
+  void set_paused(const std::string& id, JobState state, std::optional<std::string> reason);
+  void apply_retention();
 
   JobStore& store_;
   FrameHub& hub_;
   JobQueue& queue_;
   const JobLimits limits_;
+  const JobPolicy policy_;
   std::atomic<bool> stopping_{false};
   std::atomic<std::int64_t> next_order_;
   std::mutex submit_mutex_;  // makes "is this id taken? insert it" one step

@@ -32,13 +32,12 @@ std::optional<QueuedJob> JobQueue::pop(const std::function<void(const QueuedJob&
   return job;
 }
 
-bool JobQueue::remove(std::string_view id) {
+std::optional<QueuedJob> JobQueue::take(std::string_view id) {
   std::lock_guard lock(mutex_);
   const auto it =
       std::find_if(jobs_.begin(), jobs_.end(), [&](const auto& j) { return j.id == id; });
-  if (it == jobs_.end()) return false;
-  jobs_.erase(it);
-  return true;
+  if (it == jobs_.end()) return std::nullopt;
+  return jobs_.extract(it).value();
 }
 
 void JobQueue::close() {

@@ -29,7 +29,9 @@ class JobQueue {
   // Blocks until a job is available; nullopt once closed. `claim` runs under the queue's lock,
   // so whoever looks for a job finds it either queued or claimed, never in between.
   std::optional<QueuedJob> pop(const std::function<void(const QueuedJob&)>& claim);
-  bool remove(std::string_view id);
+  // Takes a job out of the queue; nullopt when it is not queued. restore() puts it back where it
+  // was, for a caller that could not go on with it.
+  std::optional<QueuedJob> take(std::string_view id);
   void close();  // wakes every pop(); jobs still queued stay in the store for the next start
   std::size_t size() const;
   std::size_t capacity() const { return capacity_; }

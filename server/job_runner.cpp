@@ -35,6 +35,9 @@ RunOutcome run_scene(std::string_view scene_json, RunHooks& hooks) {
   } catch (const std::exception& e) {
     outcome.end = RunOutcome::End::failed;
     outcome.error = e.what();
+  } catch (...) {
+    outcome.end = RunOutcome::End::failed;
+    outcome.error = "the run threw something that is not a std::exception";
   }
   return outcome;
 }

@@ -1,7 +1,15 @@
 #include "job_store.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <limits>
+#include <utility>
+
 namespace grainstorm::server {
 namespace {
+
+// Schema version 1 added jobs.crashes; a store of version 0 gets it on open.
+constexpr int kSchemaVersion = 1;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS jobs (
@@ -19,7 +27,8 @@ CREATE TABLE IF NOT EXISTS jobs (
   frames INTEGER NOT NULL DEFAULT 0,
   attempts INTEGER NOT NULL DEFAULT 0,
   error TEXT NOT NULL DEFAULT '',
-  summary TEXT NOT NULL DEFAULT ''
+  summary TEXT NOT NULL DEFAULT '',
+  crashes INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX IF NOT EXISTS jobs_by_state ON jobs (state, ord);
 CREATE TABLE IF NOT EXISTS frames (
@@ -37,6 +46,11 @@ constexpr const char* kAll =
 constexpr const char* kLight =
     "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
     "steps_total, frames, attempts, error, '', '' FROM jobs ";
+
+constexpr const char* kFinished = "state IN ('succeeded', 'failed', 'cancelled')";
+
+// Readers kept open between reads; more are opened while more threads read at once.
+constexpr std::size_t kIdleReaders = 8;
 
 JobRecord read_record(const sqlite::Statement& row) {
   JobRecord job;
@@ -58,113 +72,305 @@ JobRecord read_record(const sqlite::Statement& row) {
   return job;
 }
 
+int user_version(const sqlite::Database& db) {
+  sqlite::Statement st(db, "PRAGMA user_version");
+  st.step();
+  return static_cast<int>(st.int64(0));
+}
+
+bool has_jobs_table(const sqlite::Database& db) {
+  sqlite::Statement st(db, "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'jobs'");
+  return st.step();
+}
+
 }  // namespace
 
-JobStore::JobStore(const std::filesystem::path& dir) : db_(dir / "grainstorm.db") {
+// A read connection borrowed for one read and given back after it.
+class JobStore::Reader {
+ public:
+  explicit Reader(const JobStore& store) : store_(store), db_(store.take_reader()) {}
+  ~Reader() { store_.return_reader(std::move(db_)); }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+  const sqlite::Database& db() const { return *db_; }
+
+ private:
+  const JobStore& store_;
+  std::unique_ptr<sqlite::Database> db_;
+};
+
+JobStore::JobStore(const std::filesystem::path& dir, StoreOptions options)
+    : file_(dir / "grainstorm.db"), db_(file_) {
   db_.exec("PRAGMA journal_mode=WAL");
   // NORMAL in WAL mode survives a killed process; only a power loss may drop the last commits.
   db_.exec("PRAGMA synchronous=NORMAL");
+  health_.check = run_check(options.check);
+  migrate();
+  if (options.max_bytes > 0) {
+    sqlite::Statement size(db_, "PRAGMA page_size");
+    size.step();
+    const std::int64_t pages = std::max<std::int64_t>(1, options.max_bytes / size.int64(0));
+    db_.exec(("PRAGMA max_page_count = " + std::to_string(pages)).c_str());
+  }
+}
+
+// Checked before anything is written, so that what it finds was there before this daemon.
+std::string JobStore::run_check(StoreOptions::Check check) {
+  if (check == StoreOptions::Check::none) return "skipped";
+  sqlite::Statement st(db_, check == StoreOptions::Check::quick ? "PRAGMA quick_check(20)"
+                                                                : "PRAGMA integrity_check(20)");
+  std::string findings;
+  while (st.step()) findings += (findings.empty() ? "" : "; ") + st.text(0);
+  if (findings != "ok") {
+    spdlog::error("the store {} is damaged: {}; reads of the damaged pages fail (-32603)",
+                  file_.string(), findings);
+  }
+  return findings;
+}
+
+void JobStore::migrate() {
+  if (user_version(db_) >= kSchemaVersion) return;
+  sqlite::Transaction tx(db_);
+  if (has_jobs_table(db_)) {
+    db_.exec("ALTER TABLE jobs ADD COLUMN crashes INTEGER NOT NULL DEFAULT 0");
+  }
   db_.exec(kSchema);
+  db_.exec(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
+  tx.commit();
+}
+
+std::unique_ptr<sqlite::Database> JobStore::take_reader() const {
+  {
+    std::lock_guard lock(readers_mutex_);
+    if (!idle_readers_.empty()) {
+      auto db = std::move(idle_readers_.back());
+      idle_readers_.pop_back();
+      return db;
+    }
+  }
+  return std::make_unique<sqlite::Database>(file_, sqlite::Database::Access::read_only);
+}
+
+void JobStore::return_reader(std::unique_ptr<sqlite::Database> db) const {
+  std::lock_guard lock(readers_mutex_);
+  if (idle_readers_.size() < kIdleReaders) idle_readers_.push_back(std::move(db));
+}
+
+void JobStore::write(const std::function<void()>& body) {
+  std::lock_guard lock(write_mutex_);
+  try {
+    body();
+  } catch (const sqlite::Error& e) {
+    if (e.code() != SQLITE_FULL) throw;
+    std::lock_guard health(health_mutex_);
+    if (health_.writable) {
+      spdlog::error("the store is full ({}): jobs wait, submits are refused", e.what());
+      health_.since = unix_now();
+    }
+    health_.writable = false;
+    health_.error = e.what();
+    throw StoreFull(e.what());
+  }
+  {
+    std::lock_guard health(health_mutex_);
+    if (!health_.writable) spdlog::info("the store takes writes again");
+    health_.writable = true;
+    health_.error.clear();
+    ++commits_;
+  }
+  committed_.notify_all();
+}
+
+StoreHealth JobStore::health() const {
+  std::lock_guard lock(health_mutex_);
+  return health_;
+}
+
+void JobStore::wait_for_commit(std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(health_mutex_);
+  const std::uint64_t seen = commits_;
+  committed_.wait_for(lock, timeout, [&] { return commits_ != seen; });
 }
 
 void JobStore::insert(const JobRecord& job) {
-  std::lock_guard lock(mutex_);
-  sqlite::Statement st(db_,
-                       "INSERT INTO jobs (id, ord, priority, state, name, scene, submitted_at, "
-                       "steps_total) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-  st.bind(1, job.id).bind(2, job.order).bind(3, job.priority).bind(4, to_string(job.state));
-  st.bind(5, job.name).bind(6, job.scene).bind(7, job.submitted_at).bind(8, job.steps_total);
-  st.run();
+  write([&] {
+    sqlite::Statement st(db_,
+                         "INSERT INTO jobs (id, ord, priority, state, name, scene, submitted_at, "
+                         "steps_total) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    st.bind(1, job.id).bind(2, job.order).bind(3, job.priority).bind(4, to_string(job.state));
+    st.bind(5, job.name).bind(6, job.scene).bind(7, job.submitted_at).bind(8, job.steps_total);
+    st.run();
+  });
 }
 
 std::optional<JobRecord> JobStore::find(std::string_view id) const {
-  std::lock_guard lock(mutex_);
-  sqlite::Statement st(db_, (std::string(kAll) + "WHERE id = ?").c_str());
+  const Reader reader(*this);
+  sqlite::Statement st(reader.db(), (std::string(kAll) + "WHERE id = ?").c_str());
   st.bind(1, id);
   if (!st.step()) return std::nullopt;
   return read_record(st);
 }
 
-std::vector<JobRecord> JobStore::list(std::optional<JobState> state, std::int64_t limit) const {
-  std::lock_guard lock(mutex_);
-  const std::string where = state ? "WHERE state = ? " : "WHERE ?1 IS NULL ";
-  sqlite::Statement st(db_, (kLight + where + "ORDER BY ord DESC LIMIT ?2").c_str());
+std::optional<JobRecord> JobStore::status(std::string_view id) const {
+  const Reader reader(*this);
+  sqlite::Statement st(reader.db(), (std::string(kLight) + "WHERE id = ?").c_str());
+  st.bind(1, id);
+  if (!st.step()) return std::nullopt;
+  return read_record(st);
+}
+
+JobStore::Page JobStore::list(std::optional<JobState> state, std::int64_t limit,
+                              std::optional<std::int64_t> before) const {
+  const Reader reader(*this);
+  const std::string where = state ? "WHERE state = ?1 " : "WHERE ?1 IS NULL ";
+  sqlite::Statement st(reader.db(),
+                       (kLight + where + "AND ord < ?2 ORDER BY ord DESC LIMIT ?3").c_str());
   if (state) st.bind(1, to_string(*state));
-  st.bind(2, limit);
-  std::vector<JobRecord> jobs;
-  while (st.step()) jobs.push_back(read_record(st));
-  return jobs;
+  st.bind(2, before.value_or(std::numeric_limits<std::int64_t>::max())).bind(3, limit + 1);
+  Page page;
+  while (st.step()) page.jobs.push_back(read_record(st));
+  if (static_cast<std::int64_t>(page.jobs.size()) > limit) {
+    page.jobs.pop_back();
+    page.next = page.jobs.back().order;
+  }
+  return page;
 }
 
 std::int64_t JobStore::next_order() const {
-  std::lock_guard lock(mutex_);
-  sqlite::Statement st(db_, "SELECT COALESCE(MAX(ord), 0) + 1 FROM jobs");
+  const Reader reader(*this);
+  sqlite::Statement st(reader.db(), "SELECT COALESCE(MAX(ord), 0) + 1 FROM jobs");
   st.step();
   return st.int64(0);
 }
 
 void JobStore::start(std::string_view id, double now) {
-  std::lock_guard lock(mutex_);
-  sqlite::Transaction tx(db_);
-  sqlite::Statement(db_, "DELETE FROM frames WHERE job_id = ?").bind(1, id).run();
-  sqlite::Statement st(db_,
-                       "UPDATE jobs SET state = 'running', started_at = ?, steps_done = 0, "
-                       "frames = 0, attempts = attempts + 1 WHERE id = ?");
-  st.bind(1, now).bind(2, id).run();
-  tx.commit();
+  write([&] {
+    sqlite::Transaction tx(db_);
+    sqlite::Statement(db_, "DELETE FROM frames WHERE job_id = ?").bind(1, id).run();
+    sqlite::Statement st(db_,
+                         "UPDATE jobs SET state = 'running', started_at = ?, steps_done = 0, "
+                         "frames = 0, attempts = attempts + 1 WHERE id = ?");
+    st.bind(1, now).bind(2, id).run();
+    tx.commit();
+  });
 }
 
 void JobStore::add_frame(std::string_view id, std::int64_t seq, std::int64_t step,
                          std::string_view json) {
-  std::lock_guard lock(mutex_);
-  sqlite::Transaction tx(db_);
-  sqlite::Statement(db_, "INSERT OR REPLACE INTO frames (job_id, seq, body) VALUES (?, ?, ?)")
-      .bind(1, id)
-      .bind(2, seq)
-      .bind(3, json)
-      .run();
-  sqlite::Statement(db_, "UPDATE jobs SET steps_done = ?, frames = ? WHERE id = ?")
-      .bind(1, step)
-      .bind(2, seq + 1)
-      .bind(3, id)
-      .run();
-  tx.commit();
+  write([&] {
+    sqlite::Transaction tx(db_);
+    sqlite::Statement(db_, "INSERT OR REPLACE INTO frames (job_id, seq, body) VALUES (?, ?, ?)")
+        .bind(1, id)
+        .bind(2, seq)
+        .bind(3, json)
+        .run();
+    sqlite::Statement(db_, "UPDATE jobs SET steps_done = ?, frames = ? WHERE id = ?")
+        .bind(1, step)
+        .bind(2, seq + 1)
+        .bind(3, id)
+        .run();
+    tx.commit();
+  });
 }
 
 void JobStore::finish(std::string_view id, JobState state, double now, std::string_view error,
                       std::string_view summary) {
-  std::lock_guard lock(mutex_);
-  sqlite::Statement st(db_,
-                       "UPDATE jobs SET state = ?, finished_at = ?, error = ?, summary = ? "
-                       "WHERE id = ?");
-  st.bind(1, to_string(state)).bind(2, now).bind(3, error).bind(4, summary).bind(5, id).run();
+  write([&] {
+    sqlite::Statement st(db_,
+                         "UPDATE jobs SET state = ?, finished_at = ?, error = ?, summary = ? "
+                         "WHERE id = ?");
+    st.bind(1, to_string(state)).bind(2, now).bind(3, error).bind(4, summary).bind(5, id).run();
+  });
 }
 
 void JobStore::requeue(std::string_view id) {
-  std::lock_guard lock(mutex_);
-  sqlite::Statement(db_, "UPDATE jobs SET state = 'queued', started_at = NULL WHERE id = ?")
-      .bind(1, id)
-      .run();
+  write([&] {
+    sqlite::Statement(db_, "UPDATE jobs SET state = 'queued', started_at = NULL WHERE id = ?")
+        .bind(1, id)
+        .run();
+  });
 }
 
-std::vector<JobRecord> JobStore::recover() {
-  std::lock_guard lock(mutex_);
-  db_.exec("UPDATE jobs SET state = 'queued', started_at = NULL WHERE state = 'running'");
-  sqlite::Statement st(db_, (std::string(kLight) + "WHERE state = 'queued' ORDER BY ord").c_str());
+bool JobStore::remove(std::string_view id) {
+  bool removed = false;
+  write([&] {
+    sqlite::Transaction tx(db_);
+    sqlite::Statement(db_, (std::string("DELETE FROM jobs WHERE id = ? AND ") + kFinished).c_str())
+        .bind(1, id)
+        .run();
+    removed = sqlite3_changes(db_.handle()) > 0;
+    if (removed) sqlite::Statement(db_, "DELETE FROM frames WHERE job_id = ?").bind(1, id).run();
+    tx.commit();
+  });
+  return removed;
+}
+
+std::int64_t JobStore::prune(std::int64_t keep) {
+  const std::string beyond = std::string("(SELECT id FROM jobs WHERE ") + kFinished +
+                             " ORDER BY finished_at DESC, ord DESC LIMIT -1 OFFSET ?)";
+  std::int64_t pruned = 0;
+  write([&] {
+    sqlite::Transaction tx(db_);
+    sqlite::Statement(db_, ("DELETE FROM frames WHERE job_id IN " + beyond).c_str())
+        .bind(1, keep)
+        .run();
+    sqlite::Statement(db_, ("DELETE FROM jobs WHERE id IN " + beyond).c_str()).bind(1, keep).run();
+    pruned = sqlite3_changes(db_.handle());
+    tx.commit();
+  });
+  return pruned;
+}
+
+std::vector<std::string> JobStore::recover(int max_crashes, double now) {
+  std::vector<std::string> failed;
+  write([&] {
+    sqlite::Transaction tx(db_);
+    db_.exec("UPDATE jobs SET crashes = crashes + 1 WHERE state = 'running'");
+    sqlite::Statement doomed(db_, "SELECT id FROM jobs WHERE state = 'running' AND crashes >= ?");
+    doomed.bind(1, max_crashes);
+    while (doomed.step()) failed.push_back(doomed.text(0));
+    const std::string why = "grainstormd stopped without a shutdown " +
+                            std::to_string(max_crashes) +
+                            " time(s) while running this job (the job may be what kills it); it "
+                            "is not run again";
+    sqlite::Statement(db_,
+                      "UPDATE jobs SET state = 'failed', finished_at = ?, error = ? "
+                      "WHERE state = 'running' AND crashes >= ?")
+        .bind(1, now)
+        .bind(2, why)
+        .bind(3, max_crashes)
+        .run();
+    db_.exec("UPDATE jobs SET state = 'queued', started_at = NULL WHERE state = 'running'");
+    tx.commit();
+  });
+  return failed;
+}
+
+std::vector<JobRecord> JobStore::unfinished() const {
+  const Reader reader(*this);
+  sqlite::Statement st(
+      reader.db(),
+      (std::string(kLight) + "WHERE state IN ('queued', 'running') ORDER BY ord").c_str());
   std::vector<JobRecord> jobs;
   while (st.step()) jobs.push_back(read_record(st));
   return jobs;
 }
 
 std::vector<StoredFrame> JobStore::frames(std::string_view id, std::int64_t from_seq,
-                                          std::int64_t max_count) const {
-  std::lock_guard lock(mutex_);
-  sqlite::Statement st(db_,
+                                          std::int64_t max_count, std::size_t max_bytes) const {
+  const Reader reader(*this);
+  sqlite::Statement st(reader.db(),
                        "SELECT seq, body FROM frames WHERE job_id = ? AND seq >= ? ORDER BY seq "
                        "LIMIT ?");
   st.bind(1, id).bind(2, from_seq).bind(3, max_count);
   std::vector<StoredFrame> frames;
-  while (st.step()) frames.push_back({st.int64(0), st.text(1)});
+  std::size_t bytes = 0;
+  while (st.step()) {
+    StoredFrame frame{st.int64(0), st.text(1)};
+    bytes += frame.json.size();
+    if (!frames.empty() && bytes > max_bytes) break;
+    frames.push_back(std::move(frame));
+  }
   return frames;
 }
 

@@ -48,10 +48,10 @@ int serve(gs::Options& options) {
   if (options.workers == 0) options.workers = cores;
   if (options.jobs.max_threads == 0) options.jobs.max_threads = cores;
   std::filesystem::create_directories(options.data);
-  gs::JobStore store(options.data);
+  gs::JobStore store(options.data, options.store);
   gs::FrameHub hub;
   gs::JobQueue queue(options.queue_capacity);
-  gs::JobManager jobs(store, hub, queue, options.jobs);
+  gs::JobManager jobs(store, hub, queue, options.jobs, options.policy);
   jobs.recover();
 
   asio::io_context io;

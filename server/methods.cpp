@@ -14,12 +14,23 @@ namespace rpc = protocol::rpc;
 
 constexpr std::int64_t kMaxPriority = 1000000;
 constexpr std::int64_t kMaxInt = std::numeric_limits<std::int64_t>::max();
+// A page of job.list: about 300 KB of answer.
+constexpr std::int64_t kMaxListLimit = 1000;
 
 json optional_number(const std::optional<double>& value) {
   return value ? json(*value) : json(nullptr);
 }
 
-json job_json(const JobRecord& job) {
+json store_json(const StoreHealth& health) {
+  json out{{"writable", health.writable}, {"check", health.check}};
+  if (!health.writable) {
+    out["error"] = health.error;
+    out["since"] = health.since;
+  }
+  return out;
+}
+
+json job_json(const JobRecord& job, const std::optional<std::string>& paused) {
   const double fraction =
       job.steps_total > 0 ? static_cast<double>(job.steps_done) / job.steps_total : 0.0;
   json out{{"id", job.id},
@@ -36,7 +47,12 @@ json job_json(const JobRecord& job) {
              {"frames", job.frames},
              {"fraction", fraction}}}};
   if (!job.error.empty()) out["error"] = job.error;
+  if (paused) out["paused"] = *paused;
   return out;
+}
+
+json job_json(const MethodContext& ctx, const JobRecord& job) {
+  return job_json(job, ctx.jobs.paused(job.id));
 }
 
 // Constant time in the token's length, so a wrong guess says nothing about how close it was.
@@ -71,6 +87,7 @@ json server_info(const MethodContext& ctx) {
           {"connections", ctx.connections()},
           {"watchers", ctx.jobs.hub().watchers()},
           {"auth", !ctx.token.empty()},
+          {"store", store_json(ctx.jobs.store().health())},
           {"limits",
            {{"max_connections", o.max_connections},
             {"queue", o.queue_capacity},
@@ -83,7 +100,10 @@ json server_info(const MethodContext& ctx) {
             {"max_steps", o.jobs.max_steps},
             {"max_job_threads", o.jobs.max_threads},
             {"max_frame_bytes", o.jobs.max_frame_bytes},
-            {"max_job_bytes", o.jobs.max_job_bytes}}}};
+            {"max_job_bytes", o.jobs.max_job_bytes},
+            {"max_crashes", o.policy.max_crashes},
+            {"keep_finished", o.policy.keep_finished},
+            {"store_max_bytes", o.store.max_bytes}}}};
 }
 
 json submit(const MethodContext& ctx, const json& params) {
@@ -95,13 +115,13 @@ json submit(const MethodContext& ctx, const json& params) {
   if (id && !valid_job_id(*id))
     throw rpc::invalid_params("/id", "expected 1 to 64 of [A-Za-z0-9._-]");
   const auto submission = ctx.jobs.submit(scene, static_cast<int>(priority), std::move(id));
-  json out = job_json(submission.job);
+  json out = job_json(ctx, submission.job);
   out["created"] = submission.created;
   return out;
 }
 
 json list(const MethodContext& ctx, const json& params) {
-  const Params p(params, {"state", "limit"});
+  const Params p(params, {"state", "limit", "before"});
   std::optional<JobState> state;
   if (const auto text = p.optional_string("state")) {
     state = parse_state(*text);
@@ -110,18 +130,26 @@ json list(const MethodContext& ctx, const json& params) {
                                 "expected queued, running, succeeded, failed or cancelled");
     }
   }
-  const auto limit = p.optional_int("limit", 1, 10000).value_or(1000);
+  const auto limit = p.optional_int("limit", 1, kMaxListLimit).value_or(kMaxListLimit);
+  const auto page = ctx.jobs.store().list(state, limit, p.optional_int("before", 1, kMaxInt));
   json jobs = json::array();
-  for (const JobRecord& job : ctx.jobs.store().list(state, limit)) jobs.push_back(job_json(job));
-  return {{"jobs", std::move(jobs)}};
+  for (const JobRecord& job : page.jobs) jobs.push_back(job_json(ctx, job));
+  return {{"jobs", std::move(jobs)}, {"next", page.next ? json(*page.next) : json(nullptr)}};
 }
 
 json cancel(const MethodContext& ctx, const json& params) {
   authorize(ctx, params, "job.cancel");
   const JobRecord job = ctx.jobs.cancel(Params(params, {"id"}).string("id"));
-  json out = job_json(job);
+  json out = job_json(ctx, job);
   out["cancel_requested"] = !is_terminal(job.state);
   return out;
+}
+
+json remove(const MethodContext& ctx, const json& params) {
+  authorize(ctx, params, "job.delete");
+  const std::string id = Params(params, {"id"}).string("id");
+  ctx.jobs.remove(id);
+  return {{"id", id}, {"deleted", true}};
 }
 
 json watch(const MethodContext& ctx, const json& params, Connection& caller) {
@@ -133,7 +161,7 @@ json watch(const MethodContext& ctx, const json& params, Connection& caller) {
 }
 
 json result(const MethodContext& ctx, const json& params) {
-  const JobRecord job = ctx.jobs.get(Params(params, {"id"}).string("id"));
+  const JobRecord job = ctx.jobs.get_with_texts(Params(params, {"id"}).string("id"));
   if (!is_terminal(job.state)) {
     throw rpc::Error(rpc::code::job_not_finished, rpc::message_for(rpc::code::job_not_finished),
                      json{{"path", "/id"},
@@ -161,10 +189,11 @@ void add_methods(Dispatcher& d, const MethodContext& ctx) {
   });
   d.add("job.submit", [c](const json& params, Connection&) { return submit(*c, params); });
   d.add("job.status", [c](const json& params, Connection&) {
-    return job_json(c->jobs.get(Params(params, {"id"}).string("id")));
+    return job_json(*c, c->jobs.get(Params(params, {"id"}).string("id")));
   });
   d.add("job.list", [c](const json& params, Connection&) { return list(*c, params); });
   d.add("job.cancel", [c](const json& params, Connection&) { return cancel(*c, params); });
+  d.add("job.delete", [c](const json& params, Connection&) { return remove(*c, params); });
   d.add("job.watch",
         [c](const json& params, Connection& caller) { return watch(*c, params, caller); });
   d.add("job.result", [c](const json& params, Connection&) { return result(*c, params); });

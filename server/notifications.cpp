@@ -11,7 +11,8 @@ namespace {
 using nlohmann::json;
 
 SharedLine line_of(const json& message) {
-  return std::make_shared<const std::string>(message.dump() + "\n");
+  return std::make_shared<const std::string>(
+      message.dump(-1, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace
@@ -29,6 +30,11 @@ SharedLine state_line(const std::string& job_id, JobState state, const std::stri
   json params{{"id", job_id}, {"state", to_string(state)}};
   if (!error.empty()) params["error"] = error;
   return line_of(protocol::rpc::notification("job.state", std::move(params)));
+}
+
+SharedLine paused_line(const std::string& job_id, JobState state, const std::string& reason) {
+  return line_of(protocol::rpc::notification(
+      "job.state", {{"id", job_id}, {"state", to_string(state)}, {"paused", reason}}));
 }
 
 SharedLine gap_line(const std::string& job_id, std::int64_t from_seq, std::int64_t to_seq) {

@@ -1,6 +1,7 @@
 #include "options.hpp"
 
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -62,6 +63,24 @@ void add_options(CLI::App& app, Options& o) {
                  "Most bytes of frames one job may store (frames x their largest size)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--max-crashes", o.policy.max_crashes,
+                 "Times a job may be found running after the daemon died before it is failed")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--keep-finished", o.policy.keep_finished,
+                 "Finished jobs kept, the latest to finish (older ones are deleted); 0: all")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--store-max-bytes", o.store.max_bytes,
+                 "Largest the job store may grow; 0: what the disk holds")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--store-check", o.store.check, "Check of the store at start: quick, full, none")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, StoreOptions::Check>{{"quick", StoreOptions::Check::quick},
+                                                     {"full", StoreOptions::Check::full},
+                                                     {"none", StoreOptions::Check::none}}))
+      ->default_str("quick");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();

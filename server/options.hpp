@@ -24,6 +24,8 @@ struct Options {
   SessionLimits session;
   DispatchLimits dispatch;
   JobLimits jobs;
+  JobPolicy policy;
+  StoreOptions store;
   std::string log_level = "info";
 };
 

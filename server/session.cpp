@@ -4,6 +4,7 @@
 
 #include <boost/asio/post.hpp>
 #include <boost/asio/write.hpp>
+#include <limits>
 #include <utility>
 
 #include "grainstorm/protocol/rpc.hpp"
@@ -166,7 +167,8 @@ void Session::replay(const std::string& job_id) {
   if (closed_ || it == watches_.end() || !it->second.replaying) return;
   Watch& watch = it->second;
   while (!over_budget()) {
-    const auto frames = jobs_.store().frames(job_id, watch.next_seq, kReplayChunk);
+    const auto frames = jobs_.store().frames(job_id, watch.next_seq, kReplayChunk,
+                                             std::numeric_limits<std::size_t>::max());
     for (const StoredFrame& frame : frames) {
       send(frame_line(job_id, frame.json));
       watch.next_seq = frame.seq + 1;

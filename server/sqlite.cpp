@@ -1,20 +1,24 @@
 #include "sqlite.hpp"
 
-#include <stdexcept>
-
 namespace grainstorm::server::sqlite {
 
+Error::Error(int code, const std::string& message)
+    : std::runtime_error("sqlite: " + message), code_(code & 0xff) {}
+
 void check(sqlite3* db, int rc, int ok) {
-  if (rc != ok) throw std::runtime_error(std::string("sqlite: ") + sqlite3_errmsg(db));
+  if (rc != ok) throw Error(rc, sqlite3_errmsg(db));
 }
 
-Database::Database(const std::filesystem::path& file) {
-  const int rc =
-      sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+Database::Database(const std::filesystem::path& file, Access access) {
+  int rc = sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  // A reader still opens the file for writing, as WAL readers must (they update the -shm index).
+  if (rc == SQLITE_OK && access == Access::read_only) {
+    rc = sqlite3_exec(db_, "PRAGMA query_only = ON", nullptr, nullptr, nullptr);
+  }
   if (rc != SQLITE_OK) {
     const std::string why = db_ != nullptr ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
-    throw std::runtime_error("sqlite: cannot open " + file.string() + ": " + why);
+    throw Error(rc, "cannot open " + file.string() + ": " + why);
   }
   sqlite3_busy_timeout(db_, 5000);
 }
@@ -25,10 +29,10 @@ Database::~Database() {
 
 void Database::exec(const char* sql) {
   char* message = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
-    const std::string why = message != nullptr ? message : "unknown error";
+  if (const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &message); rc != SQLITE_OK) {
+    const std::string why = message != nullptr ? message : sqlite3_errstr(rc);
     sqlite3_free(message);
-    throw std::runtime_error("sqlite: " + why);
+    throw Error(rc, why);
   }
 }
 

@@ -6,14 +6,27 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
 namespace grainstorm::server::sqlite {
 
+// A failed SQLite call: SQLite's message and its primary result code (SQLITE_FULL, SQLITE_CORRUPT,
+// ...), by which callers tell a full disk from a damaged file.
+class Error : public std::runtime_error {
+ public:
+  Error(int code, const std::string& message);
+  int code() const { return code_; }
+
+ private:
+  int code_;
+};
+
 class Database {
  public:
-  explicit Database(const std::filesystem::path& file);
+  enum class Access { read_write, read_only };
+  explicit Database(const std::filesystem::path& file, Access access = Access::read_write);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;
@@ -25,7 +38,7 @@ class Database {
   sqlite3* db_ = nullptr;
 };
 
-// Throws std::runtime_error with SQLite's message when `rc` is not one of the expected codes.
+// Throws Error with SQLite's message when `rc` is not the expected code.
 void check(sqlite3* db, int rc, int ok = SQLITE_OK);
 
 class Statement {

@@ -32,6 +32,8 @@ const char* message_for(int c) {
       return "Job id conflict";
     case code::shutting_down:
       return "Shutting down";
+    case code::store_full:
+      return "Store full";
     default:
       return "Server error";
   }

@@ -31,11 +31,16 @@ TEST(JobQueue, IsBoundedButRestoreIgnoresTheBound) {
   EXPECT_EQ(q.size(), 2u);
 }
 
-TEST(JobQueue, RemoveAndClose) {
+TEST(JobQueue, TakeRestoreAndClose) {
   JobQueue q(4);
   q.push({"a", 0, 1});
-  EXPECT_TRUE(q.remove("a"));
-  EXPECT_FALSE(q.remove("a"));
+  q.push({"b", 0, 2});
+  const auto a = q.take("a");
+  ASSERT_TRUE(a);
+  EXPECT_FALSE(q.take("a"));
+  q.restore(*a);  // back in its place: before b
+  EXPECT_EQ(pop_id(q), "a");
+  EXPECT_EQ(pop_id(q), "b");
   std::thread waiter([&] { EXPECT_FALSE(q.pop([](const QueuedJob&) {})); });
   q.close();
   waiter.join();
