@@ -4,6 +4,7 @@
 #include <map>
 
 #include "grainstorm/protocol/frame_read.hpp"
+#include "grainstorm/protocol/rpc.hpp"
 #include "human_output.hpp"
 #include "progress_bar.hpp"
 
@@ -67,6 +68,12 @@ std::string follow_job(RpcClient& client, const std::string& id, std::int64_t fr
         printer.frame(it->second);
         ++next;
       }
+    } else if (method == "job.error") {
+      // The server could not read the rest of the stream: as an error answer would say it.
+      const json& error = params.at("error");
+      throw protocol::rpc::Error(error.value("code", protocol::rpc::code::internal_error),
+                                 error.value("message", std::string("error")),
+                                 error.value("data", json()));
     } else if (method == "job.gap") {
       client.call("job.watch", {{"id", id}, {"from_seq", next}});
     } else if (method == "job.state" && terminal(params.at("state"))) {

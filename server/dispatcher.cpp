@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <exception>
 #include <utility>
 
@@ -56,25 +57,45 @@ std::string encode(const json& message) {
   return message.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-void Dispatcher::add(std::string name, Method method) {
-  methods_.insert_or_assign(std::move(name), std::move(method));
+void Dispatcher::add(std::string name, Method method, Writes writes) {
+  methods_.insert_or_assign(std::move(name), Entry{std::move(method), writes == Writes::yes});
 }
 
-std::optional<std::string> Dispatcher::handle_line(std::string_view line,
-                                                   Connection& caller) const {
-  json message;
+std::variant<json, std::string> Dispatcher::parse(std::string_view line) {
   try {
-    message = protocol::parse_json_text(line);
+    return protocol::parse_json_text(line);
   } catch (const protocol::JsonTextError& e) {
     json data{{"reason", e.reason()}};
     if (!e.path().empty()) data["path"] = e.path();
     const rpc::Error error(rpc::code::parse_error, rpc::message_for(rpc::code::parse_error), data);
     return encode(rpc::error_response(nullptr, error));
   }
+}
+
+bool Dispatcher::writes(const json& message) const {
+  const auto calls_a_writer = [this](const json& m) {
+    if (!m.is_object()) return false;
+    const auto method = m.find("method");
+    if (method == m.end() || !method->is_string()) return false;
+    const auto found = methods_.find(method->get_ref<const std::string&>());
+    return found != methods_.end() && found->second.writes;
+  };
+  if (!message.is_array()) return calls_a_writer(message);
+  return std::any_of(message.begin(), message.end(), calls_a_writer);
+}
+
+std::optional<std::string> Dispatcher::handle(const json& message, Connection& caller) const {
   if (message.is_array()) return handle_batch(message, caller);
   auto response = handle_message(message, caller);
   if (!response) return std::nullopt;
   return encode(*response);
+}
+
+std::optional<std::string> Dispatcher::handle_line(std::string_view line,
+                                                   Connection& caller) const {
+  auto parsed = parse(line);
+  if (auto* answer = std::get_if<std::string>(&parsed)) return std::move(*answer);
+  return handle(std::get<json>(parsed), caller);
 }
 
 std::optional<std::string> Dispatcher::handle_batch(const json& batch, Connection& caller) const {
@@ -136,11 +157,11 @@ json Dispatcher::call(const json& message, Connection& caller) const {
     throw error_of(rpc::code::method_not_found, "no method \"" + name + "\"");
   }
   const auto params = message.find("params");
-  if (params == message.end()) return found->second(json::object(), caller);
+  if (params == message.end()) return found->second.method(json::object(), caller);
   if (!params->is_object()) {
     throw rpc::invalid_params("", "params must be an object (named parameters)");
   }
-  return found->second(*params, caller);
+  return found->second.method(*params, caller);
 }
 
 }  // namespace grainstorm::server

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <variant>
 
 #include "connection.hpp"
 
@@ -29,11 +30,19 @@ class Dispatcher {
  public:
   explicit Dispatcher(DispatchLimits limits = {}) : limits_(limits) {}
 
-  void add(std::string name, Method method);
+  // Writes::yes for methods that write to the store: a caller may run those apart from the rest
+  // (the session does, so that reads never wait behind writes waiting for the store).
+  enum class Writes : bool { no, yes };
+  void add(std::string name, Method method, Writes writes = Writes::no);
 
   // One line in, the encoded answer to write back (without its newline); nullopt when nothing is
-  // owed (notifications).
+  // owed (notifications). The same as handle(parse(line)) when parse gives a message.
   std::optional<std::string> handle_line(std::string_view line, Connection& caller) const;
+  // The message of a line, or the encoded answer to a line that is not JSON.
+  static std::variant<nlohmann::json, std::string> parse(std::string_view line);
+  // Whether the message (a request, or any request of a batch) calls a method that writes.
+  bool writes(const nlohmann::json& message) const;
+  std::optional<std::string> handle(const nlohmann::json& message, Connection& caller) const;
 
  private:
   std::optional<std::string> handle_batch(const nlohmann::json& batch, Connection& caller) const;
@@ -41,8 +50,13 @@ class Dispatcher {
                                                Connection& caller) const;
   nlohmann::json call(const nlohmann::json& message, Connection& caller) const;
 
+  struct Entry {
+    Method method;
+    bool writes = false;
+  };
+
   DispatchLimits limits_;
-  std::map<std::string, Method, std::less<>> methods_;
+  std::map<std::string, Entry, std::less<>> methods_;
 };
 
 // A message as one line of text, invalid UTF-8 replaced, without its newline.

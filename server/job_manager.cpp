@@ -35,10 +35,10 @@ void check_limit(std::int64_t value, std::int64_t limit, const char* path, const
                         {"limit", limit}});
 }
 
-rpc::Error store_full(const StoreFull& e, const std::string& what) {
-  return rpc::Error(rpc::code::store_full, rpc::message_for(rpc::code::store_full),
-                    json{{"reason", "the job store has no room (" + std::string(e.what()) + "); " +
-                                        what + "; try again once there is room"}});
+rpc::Error store_unwritable(const StoreUnwritable& e, const std::string& what) {
+  return rpc::Error(rpc::code::store_unavailable, rpc::message_for(rpc::code::store_unavailable),
+                    json{{"reason", "the job store takes no writes now (" + std::string(e.what()) +
+                                        "); " + what + "; try again later"}});
 }
 
 }  // namespace
@@ -73,7 +73,7 @@ JobManager::JobManager(JobStore& store, FrameHub& hub, JobQueue& queue, JobLimit
       policy_(policy),
       next_order_(store.next_order()) {}
 
-// A store too full to record the recovery still comes up: its jobs are queued from what it says,
+// A store that cannot record the recovery still comes up: its jobs are queued from what it says,
 // and the first write that finds room records them as they go.
 void JobManager::recover() {
   try {
@@ -81,7 +81,7 @@ void JobManager::recover() {
       spdlog::error("job {} failed: the daemon died {} time(s) while running it", id,
                     policy_.max_crashes);
     }
-  } catch (const StoreFull& e) {
+  } catch (const StoreUnwritable& e) {
     spdlog::error("cannot record the recovery ({}); queuing the unfinished jobs anyway", e.what());
   }
   const auto jobs = store_.unfinished();
@@ -130,8 +130,8 @@ JobManager::Submission JobManager::submit(const json& scene, int priority,
   job.order = next_order_++;
   try {
     store_.insert(job);
-  } catch (const StoreFull& e) {
-    throw store_full(e, "nothing was queued");
+  } catch (const StoreUnwritable& e) {
+    throw store_unwritable(e, "nothing was queued");
   }
   queue_.push({job.id, job.priority, job.order});
   spdlog::info("job {} queued ({}, priority {})", job.id, job.name, job.priority);
@@ -187,10 +187,11 @@ JobRecord JobManager::cancel(std::string_view id) {
   // in its place if the store cannot say so, so that it still runs.
   if (const auto queued = queue_.take(id)) {
     try {
-      store_.finish(job.id, JobState::cancelled, unix_now(), "", "");
-    } catch (const StoreFull& e) {
+      log_pruned(
+          store_.finish(job.id, JobState::cancelled, unix_now(), "", "", policy_.keep_finished));
+    } catch (const StoreUnwritable& e) {
       queue_.restore(*queued);
-      throw store_full(e, "the job was not cancelled and stays queued");
+      throw store_unwritable(e, "the job was not cancelled and stays queued");
     } catch (...) {
       queue_.restore(*queued);
       throw;
@@ -215,8 +216,8 @@ void JobManager::remove(std::string_view id) {
   }
   try {
     if (!store_.remove(id)) get(id);  // deleted meanwhile: unknown now
-  } catch (const StoreFull& e) {
-    throw store_full(e, "the job was not deleted");
+  } catch (const StoreUnwritable& e) {
+    throw store_unwritable(e, "the job was not deleted");
   }
   spdlog::info("job {} deleted", job.id);
 }
@@ -281,15 +282,18 @@ void JobManager::run(const QueuedJob& queued, Running& running) {
 // store has room for it, the job stays running there and the next start runs it again.
 void JobManager::finish(const std::string& id, JobState state, const std::string& error,
                         const std::string& summary) {
-  const auto write = [&] { store_.finish(id, state, unix_now(), error, summary); };
+  std::int64_t pruned = 0;
+  const auto write = [&] {
+    pruned = store_.finish(id, state, unix_now(), error, summary, policy_.keep_finished);
+  };
   if (!persist(id, JobState::running, write, [this] { return stopping_.load(); })) {
-    spdlog::warn("job {}: no room to record that it {}; the next start runs it again", id,
+    spdlog::warn("job {}: the store did not record that it {}; the next start runs it again", id,
                  to_string(state));
     return;
   }
   hub_.publish_state(id, state, state_line(id, state, error));
   spdlog::info("job {} {}{}{}", id, to_string(state), error.empty() ? "" : ": ", error);
-  apply_retention();
+  log_pruned(pruned);
 }
 
 // What the store itself refuses (a damaged page) is logged: the worker goes on to the next job.
@@ -302,8 +306,8 @@ void JobManager::fail(const std::string& id, const std::string& why) {
   }
 }
 
-// While the store is full the job waits, paused, which its status and its watchers are told;
-// each commit elsewhere (a deletion makes room) or policy_.store_retry tries the write again.
+// While the store takes no writes the job waits, paused, which its status and its watchers are
+// told; each commit elsewhere (a deletion makes room) or policy_.store_retry tries the write again.
 bool JobManager::persist(const std::string& id, JobState state, const std::function<void()>& write,
                          const std::function<bool()>& give_up) {
   for (bool paused = false;; store_.wait_for_commit(policy_.store_retry)) {
@@ -311,8 +315,9 @@ bool JobManager::persist(const std::string& id, JobState state, const std::funct
       write();
       if (paused) set_paused(id, state, std::nullopt);
       return true;
-    } catch (const StoreFull& e) {
-      if (!paused) set_paused(id, state, std::string("waiting for room in the store: ") + e.what());
+    } catch (const StoreUnwritable& e) {
+      if (!paused)
+        set_paused(id, state, std::string("waiting for the store to take writes: ") + e.what());
       paused = true;
     }
     if (give_up()) return false;
@@ -330,14 +335,19 @@ void JobManager::set_paused(const std::string& id, JobState state,
   if (reason) spdlog::warn("job {} paused: {}", id, *reason);
 }
 
+// At start; afterwards each job's end applies the retention in the same transaction.
 void JobManager::apply_retention() {
   if (policy_.keep_finished <= 0) return;
   try {
-    if (const auto pruned = store_.prune(policy_.keep_finished); pruned > 0) {
-      spdlog::info("deleted {} finished job(s) beyond the {} kept", pruned, policy_.keep_finished);
-    }
+    log_pruned(store_.prune(policy_.keep_finished));
   } catch (const std::exception& e) {
     spdlog::warn("retention: {}", e.what());
+  }
+}
+
+void JobManager::log_pruned(std::int64_t pruned) const {
+  if (pruned > 0) {
+    spdlog::info("deleted {} finished job(s) beyond the {} kept", pruned, policy_.keep_finished);
   }
 }
 

@@ -37,7 +37,7 @@ struct JobPolicy {
   // instead of being run again: a job that kills the daemon must not do so forever.
   int max_crashes = 3;
   std::int64_t keep_finished = 1000;  // finished jobs kept, the latest to finish; 0: all
-  // While the store is full, a paused job tries its write again this often (and on any commit).
+  // While the store takes no writes, a paused job tries again this often (and on any commit).
   std::chrono::milliseconds store_retry{1000};
 };
 
@@ -58,16 +58,17 @@ class JobManager {
     bool created = false;  // false: the id existed with the same scene (an idempotent retry)
   };
   // Throws protocol::rpc::Error: invalid scene (-32602), limits, queue full, id conflict, store
-  // full.
+  // unavailable.
   Submission submit(const nlohmann::json& scene, int priority, std::optional<std::string> id);
   JobRecord get(std::string_view id) const;  // without scene and summary; throws unknown job
   JobRecord get_with_texts(std::string_view id) const;
   // Queued: removed and cancelled at once (or, if the store cannot record it, left queued and an
   // error); running: stops at its next step boundary.
   JobRecord cancel(std::string_view id);
-  // Deletes a finished job and its frames; throws unknown job, job not finished, store full.
+  // Deletes a finished job and its frames; throws unknown job, job not finished, store
+  // unavailable.
   void remove(std::string_view id);
-  // Why a running job is paused (it waits for room in the store); nullopt when it is not.
+  // Why a job is paused (it waits for the store to take writes); nullopt when it is not.
   std::optional<std::string> paused(std::string_view id) const;
 
   // A worker thread's loop: runs jobs until stop(). Nothing a job does ends the loop.
@@ -96,12 +97,13 @@ class JobManager {
   void finish(const std::string& id, JobState state, const std::string& error,
               const std::string& summary);
   void fail(const std::string& id, const std::string& why);
-  // Runs `write` until it commits, the job paused in `state` while the store is full; false once
-  // `give_up` says so first.
+  // Runs `write` until it commits, the job paused in `state` while the store takes no writes; false
+  // once `give_up` says so first.
   bool persist(const std::string& id, JobState state, const std::function<void()>& write,
                const std::function<bool()>& give_up);
   void set_paused(const std::string& id, JobState state, std::optional<std::string> reason);
   void apply_retention();
+  void log_pruned(std::int64_t pruned) const;
 
   JobStore& store_;
   FrameHub& hub_;

@@ -114,13 +114,18 @@ JobStore::JobStore(const std::filesystem::path& dir, StoreOptions options)
   }
 }
 
-// Checked before anything is written, so that what it finds was there before this daemon.
+// Checked before anything is written, so that what it finds was there before this daemon. Some
+// damage stops the check itself: that is a finding too.
 std::string JobStore::run_check(StoreOptions::Check check) {
   if (check == StoreOptions::Check::none) return "skipped";
-  sqlite::Statement st(db_, check == StoreOptions::Check::quick ? "PRAGMA quick_check(20)"
-                                                                : "PRAGMA integrity_check(20)");
   std::string findings;
-  while (st.step()) findings += (findings.empty() ? "" : "; ") + st.text(0);
+  try {
+    sqlite::Statement st(db_, check == StoreOptions::Check::quick ? "PRAGMA quick_check(20)"
+                                                                  : "PRAGMA integrity_check(20)");
+    while (st.step()) findings += (findings.empty() ? "" : "; ") + st.text(0);
+  } catch (const sqlite::Error& e) {
+    findings += (findings.empty() ? "" : "; ") + std::string(e.what());
+  }
   if (findings != "ok") {
     spdlog::error("the store {} is damaged: {}; reads of the damaged pages fail (-32603)",
                   file_.string(), findings);
@@ -161,15 +166,15 @@ void JobStore::write(const std::function<void()>& body) {
   try {
     body();
   } catch (const sqlite::Error& e) {
-    if (e.code() != SQLITE_FULL) throw;
+    if (e.code() != SQLITE_FULL && e.code() != SQLITE_BUSY) throw;
     std::lock_guard health(health_mutex_);
     if (health_.writable) {
-      spdlog::error("the store is full ({}): jobs wait, submits are refused", e.what());
+      spdlog::error("the store takes no writes ({}): jobs wait, submits are refused", e.what());
       health_.since = unix_now();
     }
     health_.writable = false;
     health_.error = e.what();
-    throw StoreFull(e.what());
+    throw StoreUnwritable(e.what());
   }
   {
     std::lock_guard health(health_mutex_);
@@ -273,14 +278,35 @@ void JobStore::add_frame(std::string_view id, std::int64_t seq, std::int64_t ste
   });
 }
 
-void JobStore::finish(std::string_view id, JobState state, double now, std::string_view error,
-                      std::string_view summary) {
+std::int64_t JobStore::finish(std::string_view id, JobState state, double now,
+                              std::string_view error, std::string_view summary, std::int64_t keep) {
+  std::int64_t pruned = 0;
   write([&] {
+    sqlite::Transaction tx(db_);
     sqlite::Statement st(db_,
                          "UPDATE jobs SET state = ?, finished_at = ?, error = ?, summary = ? "
                          "WHERE id = ?");
     st.bind(1, to_string(state)).bind(2, now).bind(3, error).bind(4, summary).bind(5, id).run();
+    if (keep > 0) pruned = prune_or_not(keep);
+    tx.commit();
   });
+  return pruned;
+}
+
+// The retention must not keep a job's end from being recorded: if it fails (a damaged page of an
+// old job), it is undone alone.
+std::int64_t JobStore::prune_or_not(std::int64_t keep) {
+  db_.exec("SAVEPOINT retention");
+  try {
+    const std::int64_t pruned = delete_beyond(keep);
+    db_.exec("RELEASE retention");
+    return pruned;
+  } catch (const sqlite::Error& e) {
+    db_.exec("ROLLBACK TO retention");
+    db_.exec("RELEASE retention");
+    spdlog::warn("retention: {}", e.what());
+    return 0;
+  }
 }
 
 void JobStore::requeue(std::string_view id) {
@@ -306,19 +332,23 @@ bool JobStore::remove(std::string_view id) {
 }
 
 std::int64_t JobStore::prune(std::int64_t keep) {
-  const std::string beyond = std::string("(SELECT id FROM jobs WHERE ") + kFinished +
-                             " ORDER BY finished_at DESC, ord DESC LIMIT -1 OFFSET ?)";
   std::int64_t pruned = 0;
   write([&] {
     sqlite::Transaction tx(db_);
-    sqlite::Statement(db_, ("DELETE FROM frames WHERE job_id IN " + beyond).c_str())
-        .bind(1, keep)
-        .run();
-    sqlite::Statement(db_, ("DELETE FROM jobs WHERE id IN " + beyond).c_str()).bind(1, keep).run();
-    pruned = sqlite3_changes(db_.handle());
+    pruned = delete_beyond(keep);
     tx.commit();
   });
   return pruned;
+}
+
+std::int64_t JobStore::delete_beyond(std::int64_t keep) {
+  const std::string beyond = std::string("(SELECT id FROM jobs WHERE ") + kFinished +
+                             " ORDER BY finished_at DESC, ord DESC LIMIT -1 OFFSET ?)";
+  sqlite::Statement(db_, ("DELETE FROM frames WHERE job_id IN " + beyond).c_str())
+      .bind(1, keep)
+      .run();
+  sqlite::Statement(db_, ("DELETE FROM jobs WHERE id IN " + beyond).c_str()).bind(1, keep).run();
+  return sqlite3_changes(db_.handle());
 }
 
 std::vector<std::string> JobStore::recover(int max_crashes, double now) {

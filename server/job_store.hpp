@@ -24,9 +24,10 @@ struct StoredFrame {
   std::string json;  // the frame object, as to_json(Frame) wrote it
 };
 
-// A write the store had no room for (SQLite's SQLITE_FULL: the disk, or --store-max-bytes). It
-// left nothing half done; the same write may succeed once there is room again.
-class StoreFull : public std::runtime_error {
+// A write the store cannot take now: no room (SQLITE_FULL: the disk, or --store-max-bytes), or
+// another process held the database locked past the busy timeout (SQLITE_BUSY). It left nothing
+// half done; the same write may succeed later.
+class StoreUnwritable : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -38,7 +39,7 @@ struct StoreOptions {
 };
 
 struct StoreHealth {
-  bool writable = true;  // false from a write that found no room until one commits
+  bool writable = true;  // false from a StoreUnwritable write until a write commits
   std::string error;     // why the last write failed, while not writable
   double since = 0.0;    // when it stopped being writable (Unix seconds)
   std::string check;     // what the check at start found: "ok", "skipped", or its findings
@@ -69,13 +70,15 @@ class JobStore {
   // Queued and running jobs, in submission order: what a new daemon must run.
   std::vector<JobRecord> unfinished() const;
 
-  // Writes throw StoreFull when there is no room, sqlite::Error for anything else.
+  // Writes throw StoreUnwritable (no room, locked), sqlite::Error for anything else.
   void insert(const JobRecord& job);
   // Starts an attempt: running, attempts + 1, progress and frames of earlier attempts cleared.
   void start(std::string_view id, double now);
   void add_frame(std::string_view id, std::int64_t seq, std::int64_t step, std::string_view json);
-  void finish(std::string_view id, JobState state, double now, std::string_view error,
-              std::string_view summary);
+  // Ends a job and, in the same transaction, deletes the finished jobs beyond the `keep` that
+  // finished last (none when `keep` is 0); returns how many it deleted.
+  std::int64_t finish(std::string_view id, JobState state, double now, std::string_view error,
+                      std::string_view summary, std::int64_t keep = 0);
   // Puts a job back in the queue (the daemon stopped under it).
   void requeue(std::string_view id);
   // Deletes a finished job and its frames; false when there is no finished job of that id.
@@ -87,7 +90,7 @@ class JobStore {
   std::vector<std::string> recover(int max_crashes, double now);
 
   StoreHealth health() const;
-  // Waits until a write commits or `timeout` passes: when a write that found the store full may
+  // Waits until a write commits or `timeout` passes: when a write the store could not take may
   // be worth trying again.
   void wait_for_commit(std::chrono::milliseconds timeout) const;
 
@@ -96,6 +99,8 @@ class JobStore {
   std::unique_ptr<sqlite::Database> take_reader() const;
   void return_reader(std::unique_ptr<sqlite::Database> db) const;
   void write(const std::function<void()>& body);
+  std::int64_t delete_beyond(std::int64_t keep);  // inside a write
+  std::int64_t prune_or_not(std::int64_t keep);   // inside a write
   void migrate();
   std::string run_check(StoreOptions::Check check);
 

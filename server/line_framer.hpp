@@ -22,6 +22,8 @@ class LineFramer {
   void feed(std::string_view bytes, const OnLine& on_line);
 
   std::size_t limit() const { return limit_; }
+  // Whether a line has begun and not ended yet (a request on its way, or one being skipped).
+  bool mid_line() const { return skipping_ || !partial_.empty(); }
 
  private:
   void take_partial(std::string_view piece, const OnLine& on_line);

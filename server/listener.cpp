@@ -19,16 +19,18 @@ using boost::asio::ip::tcp;
 
 }  // namespace
 
-Listener::Listener(asio::io_context& io, const tcp::endpoint& endpoint,
+Listener::Listener(asio::io_context& io, Session::Pools pools, const tcp::endpoint& endpoint,
                    const Dispatcher& dispatcher, JobManager& jobs, SessionLimits limits,
                    std::size_t max_connections)
     : io_(io),
+      pools_(pools),
       acceptor_(asio::make_strand(io)),
       dispatcher_(dispatcher),
       jobs_(jobs),
       limits_(limits),
       max_connections_(max_connections),
-      connections_(std::make_shared<std::atomic<std::size_t>>(0)) {
+      connections_(std::make_shared<std::atomic<std::size_t>>(0)),
+      queued_bytes_(std::make_shared<std::atomic<std::size_t>>(0)) {
   acceptor_.open(endpoint.protocol());
   acceptor_.set_option(asio::socket_base::reuse_address(true));
   acceptor_.bind(endpoint);
@@ -57,8 +59,8 @@ void Listener::on_accept(const boost::system::error_code& ec, tcp::socket socket
     reject(std::move(socket));
   } else {
     ++*connections_;
-    auto session = std::make_shared<Session>(std::move(socket), dispatcher_, jobs_, limits_,
-                                             [count = connections_] { --*count; });
+    auto session = std::make_shared<Session>(std::move(socket), pools_, dispatcher_, jobs_, limits_,
+                                             queued_bytes_, [count = connections_] { --*count; });
     {
       std::lock_guard lock(sessions_mutex_);
       std::erase_if(sessions_, [](const auto& w) { return w.expired(); });

@@ -6,6 +6,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/address.hpp>
 #include <boost/asio/signal_set.hpp>
+#include <boost/asio/thread_pool.hpp>
 #include <csignal>
 #include <filesystem>
 #include <future>
@@ -56,13 +57,27 @@ int serve(gs::Options& options) {
 
   asio::io_context io;
   const asio::ip::tcp::endpoint endpoint(asio::ip::make_address(options.listen), options.port);
+  const std::string token = gs::read_token(options.token_file);
+  if (!endpoint.address().is_loopback() && token.empty()) {
+    spdlog::warn(
+        "listening on {} without --token-file: anyone who can reach this port may submit, cancel "
+        "and delete jobs; there is no TLS either (docs/server.md, Security)",
+        options.listen);
+  }
   gs::Dispatcher dispatcher(options.dispatch);
   std::shared_ptr<gs::Listener> listener;
-  const gs::MethodContext context{jobs, options, gs::read_token(options.token_file),
-                                  [&listener] { return listener->connections(); }, gs::unix_now()};
+  const gs::MethodContext context{jobs,
+                                  options,
+                                  token,
+                                  [&listener] { return listener->connections(); },
+                                  [&listener] { return listener->queued_bytes(); },
+                                  gs::unix_now()};
   gs::add_methods(dispatcher, context);
-  listener = std::make_shared<gs::Listener>(io, endpoint, dispatcher, jobs, options.session,
-                                            options.max_connections);
+  asio::thread_pool request_pool(options.request_threads);
+  asio::thread_pool write_lane(1);  // writes wait for the store one at a time anyway
+  listener =
+      std::make_shared<gs::Listener>(io, gs::Session::Pools{request_pool, write_lane}, endpoint,
+                                     dispatcher, jobs, options.session, options.max_connections);
   listener->start();
 
   std::promise<int> stop_signal;
@@ -87,6 +102,8 @@ int serve(gs::Options& options) {
   join(workers);
   io.stop();
   join(io_threads);
+  request_pool.join();
+  write_lane.join();
   spdlog::info("stopped");
   return 0;
 }

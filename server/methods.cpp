@@ -85,6 +85,7 @@ json server_info(const MethodContext& ctx) {
           {"queued", ctx.jobs.queued()},
           {"running", ctx.jobs.running()},
           {"connections", ctx.connections()},
+          {"queued_bytes", ctx.queued_bytes()},
           {"watchers", ctx.jobs.hub().watchers()},
           {"auth", !ctx.token.empty()},
           {"store", store_json(ctx.jobs.store().health())},
@@ -96,6 +97,9 @@ json server_info(const MethodContext& ctx) {
             {"max_answer_bytes", o.dispatch.max_answer_bytes},
             {"stream_buffer_bytes", o.session.stream_buffer_bytes},
             {"max_watches", o.session.max_watches},
+            {"request_timeout", o.session.request_timeout.count()},
+            {"idle_timeout", o.session.idle_timeout.count()},
+            {"write_timeout", o.session.write_timeout.count()},
             {"max_grains", o.jobs.max_grains},
             {"max_steps", o.jobs.max_steps},
             {"max_job_threads", o.jobs.max_threads},
@@ -187,13 +191,17 @@ void add_methods(Dispatcher& d, const MethodContext& ctx) {
     return json{
         {"scene", protocol::describe(c->jobs.validate(Params(params, {"scene"}).object("scene")))}};
   });
-  d.add("job.submit", [c](const json& params, Connection&) { return submit(*c, params); });
+  using W = Dispatcher::Writes;
+  d.add(
+      "job.submit", [c](const json& params, Connection&) { return submit(*c, params); }, W::yes);
   d.add("job.status", [c](const json& params, Connection&) {
     return job_json(*c, c->jobs.get(Params(params, {"id"}).string("id")));
   });
   d.add("job.list", [c](const json& params, Connection&) { return list(*c, params); });
-  d.add("job.cancel", [c](const json& params, Connection&) { return cancel(*c, params); });
-  d.add("job.delete", [c](const json& params, Connection&) { return remove(*c, params); });
+  d.add(
+      "job.cancel", [c](const json& params, Connection&) { return cancel(*c, params); }, W::yes);
+  d.add(
+      "job.delete", [c](const json& params, Connection&) { return remove(*c, params); }, W::yes);
   d.add("job.watch",
         [c](const json& params, Connection& caller) { return watch(*c, params, caller); });
   d.add("job.result", [c](const json& params, Connection&) { return result(*c, params); });

@@ -15,6 +15,7 @@ struct MethodContext {
   const Options& options;
   std::string token;  // empty: mutating methods need none
   std::function<std::size_t()> connections;
+  std::function<std::size_t()> queued_bytes;
   double started_at = 0.0;
 };
 

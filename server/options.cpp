@@ -7,6 +7,18 @@
 
 namespace grainstorm::server {
 
+namespace {
+
+void add_seconds(CLI::App& app, const std::string& flag, std::chrono::seconds& value,
+                 const std::string& help) {
+  app.add_option_function<std::int64_t>(
+         flag, [&value](std::int64_t s) { value = std::chrono::seconds(s); }, help)
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{86400}))
+      ->default_str(std::to_string(value.count()));
+}
+
+}  // namespace
+
 void add_options(CLI::App& app, Options& o) {
   app.add_option("--listen", o.listen, "Address to listen on (loopback unless you mean it)")
       ->capture_default_str();
@@ -15,6 +27,10 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--workers", o.workers, "Simulation worker threads (0: hardware threads)")
       ->capture_default_str();
   app.add_option("--io-threads", o.io_threads, "Threads serving connections")
+      ->check(CLI::Range(1u, 64u))
+      ->capture_default_str();
+  app.add_option("--request-threads", o.request_threads,
+                 "Threads running requests and store reads, one per connection at a time")
       ->check(CLI::Range(1u, 64u))
       ->capture_default_str();
   app.add_option("--data", o.data, "Directory of the job store (SQLite, created if missing)")
@@ -42,6 +58,12 @@ void add_options(CLI::App& app, Options& o) {
                  "Bytes queued to one slow client before its frames are dropped (job.gap)")
       ->check(CLI::Range(std::size_t{4096}, std::size_t{1} << 30))
       ->capture_default_str();
+  add_seconds(app, "--request-timeout", o.session.request_timeout,
+              "Seconds a request line may take from its first byte to its end");
+  add_seconds(app, "--idle-timeout", o.session.idle_timeout,
+              "Seconds a connection may stay without a request, a watch or anything to send");
+  add_seconds(app, "--write-timeout", o.session.write_timeout,
+              "Seconds a write to a client may take before the connection is closed");
   app.add_option("--max-watches", o.session.max_watches, "Jobs one connection may watch at once")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

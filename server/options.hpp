@@ -17,6 +17,7 @@ struct Options {
   unsigned short port = 7878;
   unsigned workers = 0;  // 0: one per hardware thread
   unsigned io_threads = 2;
+  unsigned request_threads = 2;
   std::string data = "grainstorm-data";
   std::string token_file;
   std::size_t max_connections = 256;

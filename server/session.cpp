@@ -2,9 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <boost/asio/post.hpp>
 #include <boost/asio/write.hpp>
-#include <limits>
 #include <utility>
 
 #include "grainstorm/protocol/rpc.hpp"
@@ -17,88 +17,271 @@ namespace asio = boost::asio;
 namespace rpc = protocol::rpc;
 using nlohmann::json;
 
-// Frames read from the store per step of a replay; between steps the outbox drains.
+// Frames read from the store per task of a replay, at most (and no more bytes than the budget
+// has room for); between tasks the outbox drains and other connections get the pool.
 constexpr std::int64_t kReplayChunk = 64;
+// Complete lines waiting for their turn; reading stops past this, so a client pipelining
+// requests holds at most this and one line in the daemon. Each line counts its bookkeeping too.
+constexpr std::size_t kInboxBytes = 64 * 1024;
+constexpr std::size_t kRequestOverhead = 64;
 
 SharedLine line_of(std::string text) {
   text += '\n';
   return std::make_shared<const std::string>(std::move(text));
 }
 
-SharedLine oversize_error(std::size_t limit) {
-  const rpc::Error error(
-      rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
-      json{{"reason", "line longer than " + std::to_string(limit) + " bytes"}, {"limit", limit}});
+SharedLine limit_line(const std::string& reason, std::size_t limit) {
+  const rpc::Error error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
+                         json{{"reason", reason}, {"limit", limit}});
   return line_of(encode(rpc::error_response(nullptr, error)));
 }
 
 }  // namespace
 
-Session::Session(Socket socket, const Dispatcher& dispatcher, JobManager& jobs,
-                 SessionLimits limits, std::function<void()> on_close)
+// The Connection that a request's methods see, on the pool thread. What they ask of the session
+// is collected here and applied on its strand once their answer is queued, so it comes first.
+class Session::Call final : public Connection {
+ public:
+  Call(const JobStore& store, std::set<std::string> watching, std::size_t max_watches,
+       std::size_t room)
+      : store_(&store), watching_(std::move(watching)), max_watches_(max_watches), room_(room) {}
+
+  void watch(const std::string& job_id, std::int64_t from_seq) override {
+    if (!watching_.contains(job_id) && watching_.size() >= max_watches_) {
+      throw rpc::Error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
+                       json{{"reason", "a connection may watch at most " +
+                                           std::to_string(max_watches_) + " jobs"},
+                            {"limit", max_watches_}});
+    }
+    watching_.insert(job_id);
+    // Read here, so that a store that cannot be read fails this request (-32603).
+    starts_.push_back({job_id, from_seq, store_->frames(job_id, from_seq, kReplayChunk, room_)});
+  }
+
+  std::vector<WatchStart> take_starts() { return std::move(starts_); }
+
+ private:
+  const JobStore* store_;
+  std::set<std::string> watching_;
+  std::size_t max_watches_;
+  std::size_t room_;
+  std::vector<WatchStart> starts_;
+};
+
+Session::Session(Socket socket, Pools pools, const Dispatcher& dispatcher, JobManager& jobs,
+                 SessionLimits limits, Counter queued_bytes, std::function<void()> on_close)
     : socket_(std::move(socket)),
+      pool_(pools.requests),
+      write_lane_(pools.writes),
       dispatcher_(dispatcher),
       jobs_(jobs),
       limits_(limits),
+      queued_bytes_(std::move(queued_bytes)),
       on_close_(std::move(on_close)),
-      framer_(limits.max_line_bytes) {}
+      framer_(limits.max_line_bytes),
+      timer_(socket_.get_executor()) {}
 
 Session::~Session() {
+  *queued_bytes_ -= outbox_bytes_;
   if (on_close_) on_close_();
 }
 
 void Session::start() {
-  asio::post(socket_.get_executor(), [self = shared_from_this()] { self->read(); });
+  asio::post(socket_.get_executor(), [self = shared_from_this()] {
+    self->last_activity_ = Clock::now();
+    self->read();
+    self->rearm();
+  });
 }
 
 void Session::close() {
   asio::post(socket_.get_executor(), [self = shared_from_this()] { self->shut(); });
 }
 
+// Requests are read only while the client reads its answers and the lines it sent before have
+// been handled: the rest waits in the kernel's buffers (TCP backpressure), not in the daemon.
 void Session::read() {
-  if (closed_) return;
+  if (closed_ || ending_ || reading_) return;
+  if (over_budget() || inbox_bytes_ >= kInboxBytes) {
+    line_started_.reset();  // the daemon holds the line up, not the client
+    return;
+  }
+  reading_ = true;
+  if (framer_.mid_line() && !line_started_) line_started_ = Clock::now();
   socket_.async_read_some(asio::buffer(read_buffer_),
                           [self = shared_from_this()](const boost::system::error_code& ec,
                                                       std::size_t n) { self->on_read(ec, n); });
 }
 
 void Session::on_read(const boost::system::error_code& ec, std::size_t n) {
+  reading_ = false;
   if (ec) {
     shut();
     return;
   }
-  framer_.feed({read_buffer_.data(), n},
-               [this](std::string_view line, bool oversize) { handle_line(line, oversize); });
-  // A client that does not read its responses is not read from either (backpressure).
-  if (over_budget()) {
-    read_paused_ = true;
-  } else {
-    read();
+  last_activity_ = Clock::now();
+  framer_.feed({read_buffer_.data(), n}, [this](std::string_view line, bool oversize) {
+    inbox_bytes_ += line.size() + kRequestOverhead;
+    inbox_.push_back({std::string(line), oversize});
+  });
+  if (!framer_.mid_line()) {
+    line_started_.reset();
+  } else if (!line_started_) {
+    line_started_ = last_activity_;
+  }
+  pump();
+  read();
+  rearm();
+}
+
+// Starts this connection's next task on the pool, if it has one and none is running: requests
+// and replay reads take turns, and so do the watches' replays.
+void Session::pump() {
+  while (!closed_ && !ending_ && !busy_ && !over_budget() && !inbox_.empty() &&
+         inbox_.front().oversize) {
+    inbox_bytes_ -= kRequestOverhead;
+    inbox_.pop_front();
+    send(limit_line("line longer than " + std::to_string(framer_.limit()) + " bytes",
+                    framer_.limit()));
+  }
+  if (closed_ || ending_ || busy_ || over_budget()) return;
+  const std::string* replay = next_replay();
+  if (!inbox_.empty() && (replay == nullptr || !replay_turn_)) {
+    replay_turn_ = true;
+    Request request = std::move(inbox_.front());
+    inbox_.pop_front();
+    inbox_bytes_ -= request.line.size() + kRequestOverhead;
+    run_request(std::move(request));
+  } else if (replay != nullptr) {
+    replay_turn_ = false;
+    run_replay(*replay);
   }
 }
 
-void Session::handle_line(std::string_view line, bool oversize) {
-  if (closed_) return;
-  if (oversize) {
-    send(oversize_error(framer_.limit()));
-    return;
+void Session::run_request(Request request) {
+  busy_ = true;
+  std::set<std::string> watching;
+  for (const auto& [job_id, watch] : watches_) watching.insert(job_id);
+  Call call(jobs_.store(), std::move(watching), limits_.max_watches,
+            limits_.stream_buffer_bytes - outbox_bytes_);
+  asio::post(pool_, [self = shared_from_this(), line = std::move(request.line),
+                     call = std::move(call)]() mutable {
+    auto parsed = Dispatcher::parse(line);
+    if (auto* answer = std::get_if<std::string>(&parsed)) {
+      self->answered(std::move(*answer), call);
+    } else if (self->dispatcher_.writes(std::get<json>(parsed))) {
+      // Writes may wait for the store (its lock, a checkpoint, a slow disk): on their own lane,
+      // so that reads never queue behind them.
+      asio::post(self->write_lane_,
+                 [self, message = std::move(std::get<json>(parsed)),
+                  call = std::move(call)]() mutable { self->respond(message, call); });
+    } else {
+      self->respond(std::get<json>(parsed), call);
+    }
+  });
+}
+
+// On the pool or the write lane.
+void Session::respond(const json& message, Call& call) {
+  std::optional<std::string> answer;
+  try {
+    answer = dispatcher_.handle(message, call);
+  } catch (const std::exception& e) {  // the dispatcher answers a method's own exceptions
+    spdlog::error("request failed: {}", e.what());
+    const rpc::Error error(rpc::code::internal_error, rpc::message_for(rpc::code::internal_error),
+                           json{{"reason", e.what()}});
+    answer = encode(rpc::error_response(nullptr, error));
   }
-  if (auto response = dispatcher_.handle_line(line, *this)) send(line_of(std::move(*response)));
+  answered(std::move(answer), call);
+}
+
+void Session::answered(std::optional<std::string> answer, Call& call) {
+  asio::post(socket_.get_executor(), [self = shared_from_this(), answer = std::move(answer),
+                                      starts = call.take_starts()]() mutable {
+    self->on_answer(std::move(answer), std::move(starts));
+  });
+}
+
+void Session::on_answer(std::optional<std::string> answer, std::vector<WatchStart> starts) {
+  busy_ = false;
+  if (closed_) return;
+  if (answer) send(line_of(std::move(*answer)));
+  for (WatchStart& start : starts) start_watch(std::move(start));
+  last_activity_ = Clock::now();
+  pump();
+  read();
+  rearm();
+}
+
+// The job's state is read after the frames' subscription, so that an end published after this
+// read also arrives live; frames stored after it are read by the next task, or arrive live.
+void Session::run_replay(const std::string& job_id) {
+  busy_ = true;
+  last_replayed_ = job_id;
+  ReplayRead task{job_id, watches_.at(job_id).next_seq, {}, {}, {}};
+  const std::size_t room = limits_.stream_buffer_bytes - outbox_bytes_;
+  asio::post(pool_, [self = shared_from_this(), task = std::move(task), room]() mutable {
+    try {
+      task.job = self->jobs_.store().status(task.job_id);
+      task.frames = self->jobs_.store().frames(task.job_id, task.from_seq, kReplayChunk, room);
+    } catch (const std::exception& e) {
+      task.error = e.what();
+    }
+    asio::post(self->socket_.get_executor(),
+               [self, task = std::move(task)]() mutable { self->on_replay(std::move(task)); });
+  });
+}
+
+void Session::on_replay(ReplayRead done) {
+  busy_ = false;
+  if (closed_) return;
+  const auto it = watches_.find(done.job_id);
+  // A watch restarted or ended meanwhile has no use for this done.
+  if (it != watches_.end() && it->second.replaying && it->second.next_seq == done.from_seq) {
+    Watch& watch = it->second;
+    if (!done.error.empty()) {
+      fail_watch(done.job_id, done.from_seq, "the store could not be read: " + done.error);
+    } else if (!done.job) {
+      fail_watch(done.job_id, done.from_seq, "the job was deleted");
+    } else {
+      if (is_terminal(done.job->state) && !watch.terminal) {
+        watch.terminal = state_line(done.job_id, done.job->state, done.job->error);
+      }
+      admit_frames(done.job_id, watch, done.frames);
+      // Caught up: nothing left in the store, and no live frame went by that it did not hold.
+      if (done.frames.empty() && watch.live_seen < watch.next_seq) {
+        watch.replaying = false;
+        if (watch.terminal) end_watch(done.job_id);
+      }
+    }
+  }
+  pump();
+  read();
+  rearm();
 }
 
 void Session::send(SharedLine line) {
   if (closed_) return;
   outbox_bytes_ += line->size();
+  *queued_bytes_ += line->size();
   outbox_.push_back(std::move(line));
   if (!writing_) write_next();
 }
 
+// Frames are queued only within the budget, or alone: whatever the frame size, the outbox holds
+// at most the budget or one line.
+bool Session::fits(const std::string& line) const {
+  return outbox_.empty() || outbox_bytes_ + line.size() <= limits_.stream_buffer_bytes;
+}
+
 void Session::write_next() {
   writing_ = true;
+  write_progress_ = Clock::now();
   asio::async_write(socket_, asio::buffer(*outbox_.front()),
                     [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
                       self->on_write(ec);
                     });
+  rearm();
 }
 
 void Session::on_write(const boost::system::error_code& ec) {
@@ -107,10 +290,27 @@ void Session::on_write(const boost::system::error_code& ec) {
     shut();
     return;
   }
+  last_activity_ = Clock::now();
   outbox_bytes_ -= outbox_.front()->size();
+  *queued_bytes_ -= outbox_.front()->size();
   outbox_.pop_front();
-  if (!outbox_.empty()) write_next();
-  if (!over_budget()) resume();
+  if (!outbox_.empty()) {
+    write_next();
+  } else if (ending_) {
+    shut();
+    return;
+  }
+  drained();
+  rearm();
+}
+
+void Session::drained() {
+  if (over_budget()) return;
+  for (auto& [job_id, watch] : watches_) {
+    if (!watch.replaying) flush_gap(job_id, watch);
+  }
+  pump();
+  read();
 }
 
 void Session::shut() {
@@ -118,67 +318,57 @@ void Session::shut() {
   closed_ = true;
   for (const auto& [job_id, watch] : watches_) jobs_.hub().unsubscribe(job_id, this);
   watches_.clear();
+  inbox_.clear();
+  timer_.cancel();
   // The outbox stays: a write in flight still reads its front line until its handler runs.
   boost::system::error_code ignored;
   socket_.shutdown(Socket::shutdown_both, ignored);
   socket_.close(ignored);
 }
 
-void Session::resume() {
-  for (auto& [job_id, watch] : watches_) {
-    if (over_budget()) return;
-    if (watch.replaying) {
-      asio::post(socket_.get_executor(),
-                 [self = shared_from_this(), id = job_id] { self->replay(id); });
-    } else {
-      flush_gap(job_id, watch);
-    }
-  }
-  if (read_paused_ && !over_budget()) {
-    read_paused_ = false;
-    read();
-  }
+// One error line says why, then the connection closes.
+void Session::end_with(const std::string& reason, std::chrono::seconds limit) {
+  spdlog::info("closing a connection: {}", reason);
+  ending_ = true;
+  inbox_.clear();
+  line_started_.reset();
+  send(limit_line(reason, static_cast<std::size_t>(limit.count())));
 }
 
-// Called by the job.watch method, on this strand; the response is sent before any frame because
-// the replay runs as a later handler.
-void Session::watch(const std::string& job_id, std::int64_t from_seq) {
-  const auto existing = watches_.find(job_id);
-  if (existing == watches_.end() && watches_.size() >= limits_.max_watches) {
-    throw rpc::Error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
-                     json{{"reason", "a connection may watch at most " +
-                                         std::to_string(limits_.max_watches) + " jobs"}});
-  }
-  // Watching a job again restarts its stream at from_seq: that is how a client fills a gap.
-  Watch& watch = watches_[job_id];
-  watch = Watch{from_seq, true, std::nullopt, watch.terminal};
-  if (existing == watches_.end()) jobs_.hub().subscribe(job_id, shared_from_this());
-  // Subscribed first: a state change after this read also arrives live, none is missed.
-  const JobRecord job = jobs_.get(job_id);
-  if (is_terminal(job.state) && !watch.terminal) {
-    watch.terminal = state_line(job_id, job.state, job.error);
-  }
-  asio::post(socket_.get_executor(),
-             [self = shared_from_this(), id = job_id] { self->replay(id); });
-}
-
-void Session::replay(const std::string& job_id) {
-  const auto it = watches_.find(job_id);
-  if (closed_ || it == watches_.end() || !it->second.replaying) return;
+// Called once the job.watch answer is queued. Watching a job again restarts its stream at
+// from_seq: that is how a client fills a gap.
+void Session::start_watch(WatchStart start) {
+  const auto [it, fresh] = watches_.try_emplace(start.job_id);
   Watch& watch = it->second;
-  while (!over_budget()) {
-    const auto frames = jobs_.store().frames(job_id, watch.next_seq, kReplayChunk,
-                                             std::numeric_limits<std::size_t>::max());
-    for (const StoredFrame& frame : frames) {
-      send(frame_line(job_id, frame.json));
-      watch.next_seq = frame.seq + 1;
-    }
-    if (static_cast<std::int64_t>(frames.size()) < kReplayChunk) {
-      watch.replaying = false;  // caught up with the store: live frames take over
-      if (watch.terminal) end_watch(job_id);
-      return;
+  watch = Watch{start.from_seq, true, -1, std::nullopt, watch.terminal};
+  if (fresh) jobs_.hub().subscribe(start.job_id, shared_from_this());
+  admit_frames(start.job_id, watch, start.frames);
+}
+
+// Queues stored frames in order while they fit; those that do not are read again later.
+std::size_t Session::admit_frames(const std::string& job_id, Watch& watch,
+                                  const std::vector<StoredFrame>& frames) {
+  std::size_t admitted = 0;
+  for (const StoredFrame& frame : frames) {
+    if (frame.seq != watch.next_seq) break;
+    SharedLine line = frame_line(job_id, frame.json);
+    if (!fits(*line)) break;
+    send(std::move(line));
+    watch.next_seq = frame.seq + 1;
+    ++admitted;
+  }
+  return admitted;
+}
+
+// The replaying watch after the one replayed last, in job id order.
+const std::string* Session::next_replay() {
+  for (int pass = 0; pass < 2; ++pass) {
+    for (auto it = pass == 0 ? watches_.upper_bound(last_replayed_) : watches_.begin();
+         it != watches_.end(); ++it) {
+      if (it->second.replaying) return &it->first;
     }
   }
+  return nullptr;
 }
 
 void Session::on_frame(const std::string& job_id, std::int64_t seq, SharedLine line) {
@@ -200,12 +390,16 @@ void Session::deliver_frame(const std::string& job_id, std::int64_t seq, const S
   if (closed_ || it == watches_.end()) return;
   Watch& watch = it->second;
   // While replaying, the store has this frame already (it is written before it is published).
-  if (watch.replaying || seq < watch.next_seq) return;
-  if (over_budget()) {
-    if (!watch.gap_from) watch.gap_from = watch.next_seq;
-  } else {
+  if (watch.replaying) {
+    watch.live_seen = std::max(watch.live_seen, seq);
+    return;
+  }
+  if (seq < watch.next_seq) return;
+  if (fits(*line)) {
     flush_gap(job_id, watch);
     send(line);
+  } else if (!watch.gap_from) {
+    watch.gap_from = watch.next_seq;
   }
   watch.next_seq = seq + 1;
 }
@@ -215,7 +409,7 @@ void Session::deliver_state(const std::string& job_id, JobState state, const Sha
   if (closed_ || it == watches_.end()) return;
   Watch& watch = it->second;
   if (!is_terminal(state)) {
-    if (!watch.replaying && !over_budget()) send(line);
+    if (!watch.replaying && fits(*line)) send(line);
     return;
   }
   if (!watch.terminal) watch.terminal = line;
@@ -235,6 +429,57 @@ void Session::end_watch(const std::string& job_id) {
   send(it->second.terminal);
   watches_.erase(it);
   jobs_.hub().unsubscribe(job_id, this);
+}
+
+void Session::fail_watch(const std::string& job_id, std::int64_t from_seq, const std::string& why) {
+  spdlog::error("watch of job {} from frame {} ended: {}", job_id, from_seq, why);
+  send(watch_error_line(job_id, from_seq, why));
+  watches_.erase(job_id);
+  jobs_.hub().unsubscribe(job_id, this);
+}
+
+bool Session::idle() const {
+  return !busy_ && inbox_.empty() && watches_.empty() && outbox_.empty() && !framer_.mid_line();
+}
+
+// One timer serves the three timeouts: it is set for the earliest that applies now.
+void Session::rearm() {
+  if (closed_) return;
+  std::optional<Clock::time_point> due;
+  const auto consider = [&](Clock::time_point t) {
+    if (!due || t < *due) due = t;
+  };
+  if (line_started_) consider(*line_started_ + limits_.request_timeout);
+  if (writing_) consider(write_progress_ + limits_.write_timeout);
+  if (idle()) consider(last_activity_ + limits_.idle_timeout);
+  if (due == armed_for_) return;
+  armed_for_ = due;
+  timer_.cancel();
+  if (!due) return;
+  timer_.expires_at(*due);
+  timer_.async_wait([self = shared_from_this(), due](const boost::system::error_code& ec) {
+    if (ec || self->armed_for_ != due) return;
+    self->armed_for_.reset();
+    self->on_deadline();
+  });
+}
+
+void Session::on_deadline() {
+  if (closed_ || ending_) return;
+  const auto now = Clock::now();
+  const auto seconds = [](std::chrono::seconds s) { return std::to_string(s.count()) + " s"; };
+  if (line_started_ && now >= *line_started_ + limits_.request_timeout) {
+    end_with("a request line must arrive whole within " + seconds(limits_.request_timeout) +
+                 " of its first byte",
+             limits_.request_timeout);
+  } else if (writing_ && now >= write_progress_ + limits_.write_timeout) {
+    spdlog::info("closing a connection that read nothing for {}", seconds(limits_.write_timeout));
+    shut();
+  } else if (idle() && now >= last_activity_ + limits_.idle_timeout) {
+    end_with("no request for " + seconds(limits_.idle_timeout), limits_.idle_timeout);
+  } else {
+    rearm();
+  }
 }
 
 }  // namespace grainstorm::server

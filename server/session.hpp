@@ -1,10 +1,15 @@
-// One client connection: NDJSON requests in, responses and job notifications out, all on the
-// connection's own strand.
+// One client connection: NDJSON requests in, responses and job notifications out. Its state lives
+// on the connection's strand; anything that may block (parsing a request, running its method,
+// reading frames from the store) runs on the shared request pool, one task per connection at a
+// time, so every connection gets its turn and a slow store or a big scene stalls no one else.
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <boost/asio/ip/tcp.hpp>
-#include <boost/asio/strand.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -12,7 +17,9 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "connection.hpp"
 #include "dispatcher.hpp"
@@ -24,67 +31,131 @@ namespace grainstorm::server {
 
 struct SessionLimits {
   std::size_t max_line_bytes = 4 << 20;
-  // Bytes queued for the client past which frames are dropped (and a job.gap announced) and
-  // requests are no longer read; this is what bounds the memory a slow client costs.
+  // Bytes queued for the client past which frames are not queued (they are dropped and a job.gap
+  // announced, or replayed later) and requests are no longer read: what a slow client costs.
   std::size_t stream_buffer_bytes = 1 << 20;
   std::size_t max_watches = 64;
+  // A request line must arrive whole within this of its first byte (slow senders).
+  std::chrono::seconds request_timeout{30};
+  // A connection with no request, no watch and nothing to send is closed after this.
+  std::chrono::seconds idle_timeout{300};
+  // A write that makes no progress for this long closes the connection (clients that never read).
+  std::chrono::seconds write_timeout{120};
 };
 
-class Session final : public Connection,
-                      public FrameSink,
-                      public std::enable_shared_from_this<Session> {
+class Session final : public FrameSink, public std::enable_shared_from_this<Session> {
  public:
   using Socket = boost::asio::ip::tcp::socket;
+  using Clock = std::chrono::steady_clock;
 
-  Session(Socket socket, const Dispatcher& dispatcher, JobManager& jobs, SessionLimits limits,
-          std::function<void()> on_close);
+  using Counter = std::shared_ptr<std::atomic<std::size_t>>;
+  // Where a session's blocking work runs: requests and replay reads on `requests`, requests that
+  // write to the store on `writes`.
+  struct Pools {
+    boost::asio::thread_pool& requests;
+    boost::asio::thread_pool& writes;
+  };
+  // `queued_bytes` sums the outboxes of every session (server.info shows it); `on_close` runs when
+  // the session is gone.
+  Session(Socket socket, Pools pools, const Dispatcher& dispatcher, JobManager& jobs,
+          SessionLimits limits, Counter queued_bytes, std::function<void()> on_close);
   ~Session() override;
 
   void start();
   void close();  // any thread
 
-  void watch(const std::string& job_id, std::int64_t from_seq) override;
   void on_frame(const std::string& job_id, std::int64_t seq, SharedLine line) override;
   void on_state(const std::string& job_id, JobState state, SharedLine line) override;
 
  private:
-  // One job.watch on this connection. Frames flow from the store while `replaying`, then live.
+  class Call;
+  struct WatchStart {
+    std::string job_id;
+    std::int64_t from_seq = 0;
+    std::vector<StoredFrame> frames;  // the first ones, read by the job.watch request
+  };
+  struct ReplayRead {
+    std::string job_id;
+    std::int64_t from_seq = 0;
+    std::vector<StoredFrame> frames;
+    std::optional<JobRecord> job;  // read after the frames' subscription: its state is current
+    std::string error;             // the store could not be read
+  };
+  // One job.watch on this connection. Frames come from the store while `replaying`, then live.
   struct Watch {
     std::int64_t next_seq = 0;  // the next frame this client should get
     bool replaying = true;
+    std::int64_t live_seen = -1;           // the last live seq that arrived while replaying
     std::optional<std::int64_t> gap_from;  // first frame dropped since the last job.gap
     SharedLine terminal;                   // the final job.state, once known
+  };
+  struct Request {
+    std::string line;
+    bool oversize = false;
   };
 
   void read();
   void on_read(const boost::system::error_code& ec, std::size_t n);
-  void handle_line(std::string_view line, bool oversize);
+  void pump();
+  void run_request(Request request);
+  void respond(const nlohmann::json& message, Call& call);
+  void answered(std::optional<std::string> answer, Call& call);
+  void on_answer(std::optional<std::string> answer, std::vector<WatchStart> starts);
+  void run_replay(const std::string& job_id);
+  void on_replay(ReplayRead done);
+
   void send(SharedLine line);
+  bool fits(const std::string& line) const;
   void write_next();
   void on_write(const boost::system::error_code& ec);
+  void drained();
   void shut();
+  void end_with(const std::string& reason, std::chrono::seconds limit);
 
-  void replay(const std::string& job_id);
+  void start_watch(WatchStart start);
+  std::size_t admit_frames(const std::string& job_id, Watch& watch,
+                           const std::vector<StoredFrame>& frames);
+  const std::string* next_replay();
   void deliver_frame(const std::string& job_id, std::int64_t seq, const SharedLine& line);
   void deliver_state(const std::string& job_id, JobState state, const SharedLine& line);
   void flush_gap(const std::string& job_id, Watch& watch);
   void end_watch(const std::string& job_id);
-  void resume();  // after the outbox drained below the budget
-  bool over_budget() const { return outbox_bytes_ > limits_.stream_buffer_bytes; }
+  void fail_watch(const std::string& job_id, std::int64_t from_seq, const std::string& why);
+
+  bool idle() const;
+  bool over_budget() const { return outbox_bytes_ >= limits_.stream_buffer_bytes; }
+  void track_line_start();
+  void rearm();
+  void on_deadline();
 
   Socket socket_;
+  boost::asio::thread_pool& pool_;
+  boost::asio::thread_pool& write_lane_;
   const Dispatcher& dispatcher_;
   JobManager& jobs_;
   const SessionLimits limits_;
+  Counter queued_bytes_;
   std::function<void()> on_close_;
   LineFramer framer_;
   std::array<char, 64 * 1024> read_buffer_{};
+  std::deque<Request> inbox_;  // complete lines not yet handled
+  std::size_t inbox_bytes_ = 0;
+  bool reading_ = false;
+  bool busy_ = false;          // a task of this connection is on the pool
+  bool replay_turn_ = false;   // alternates the pool between requests and replays
+  std::string last_replayed_;  // replays take turns between the watches
   std::deque<SharedLine> outbox_;
   std::size_t outbox_bytes_ = 0;
   bool writing_ = false;
-  bool read_paused_ = false;
+  bool ending_ = false;  // a farewell error is being written; then the connection closes
   bool closed_ = false;
   std::map<std::string, Watch> watches_;
+
+  boost::asio::steady_timer timer_;
+  std::optional<Clock::time_point> armed_for_;
+  std::optional<Clock::time_point> line_started_;  // while a request line is under way
+  Clock::time_point last_activity_;
+  Clock::time_point write_progress_;
 };
 
 }  // namespace grainstorm::server

@@ -32,8 +32,8 @@ const char* message_for(int c) {
       return "Job id conflict";
     case code::shutting_down:
       return "Shutting down";
-    case code::store_full:
-      return "Store full";
+    case code::store_unavailable:
+      return "Store unavailable";
     default:
       return "Server error";
   }

@@ -28,6 +28,8 @@ class DispatcherTest : public ::testing::Test {
       ++calls;
       return json(std::string(600, 'x'));
     });
+    dispatcher.add(
+        "store", [](const json&, Connection&) { return json(true); }, Dispatcher::Writes::yes);
     dispatcher.add("crash",
                    [](const json&, Connection&) -> json { throw std::logic_error("boom"); });
   }
@@ -140,6 +142,17 @@ TEST_F(DispatcherTest, PastItsAnswerBudgetABatchsRequestsAreRefusedUnrun) {
   EXPECT_EQ(code((*r)[2]), rpc::code::limit_exceeded);
   EXPECT_EQ((*r)[2].at("id"), 3);
   EXPECT_EQ(calls, 2);  // the third request and the notification were not run
+}
+
+TEST_F(DispatcherTest, TellsMessagesThatCallAWritingMethod) {
+  const auto writes = [&](const std::string& line) {
+    return dispatcher.writes(std::get<json>(Dispatcher::parse(line)));
+  };
+  EXPECT_TRUE(writes(R"({"jsonrpc":"2.0","id":1,"method":"store"})"));
+  EXPECT_FALSE(writes(R"({"jsonrpc":"2.0","id":1,"method":"echo"})"));
+  EXPECT_TRUE(writes(R"([{"jsonrpc":"2.0","id":1,"method":"echo"},{"method":"store"}])"));
+  EXPECT_FALSE(writes(R"([1, {"method": 5}, {"method":"nope"}])"));
+  EXPECT_TRUE(std::holds_alternative<std::string>(Dispatcher::parse("{nope")));
 }
 
 }  // namespace

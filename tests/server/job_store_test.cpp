@@ -141,14 +141,14 @@ TEST_F(JobStoreTest, AFullStoreRefusesWritesWholeKeepsReadingAndTakesWritesOnceT
   std::int64_t stored = 0;
   try {
     for (;; ++stored) store.add_frame("a", stored, stored, frame);
-  } catch (const StoreFull& e) {
+  } catch (const StoreUnwritable& e) {
     EXPECT_NE(std::string(e.what()).find("full"), std::string::npos) << e.what();
   }
   EXPECT_GT(stored, 10);
   EXPECT_FALSE(store.health().writable);
   EXPECT_EQ(store.find("a")->frames, stored);  // the refused frame left nothing behind
   EXPECT_EQ(static_cast<std::int64_t>(store.frames("a", 0, 1000, 1 << 30).size()), stored);
-  EXPECT_THROW(store.add_frame("b", 0, 0, frame), StoreFull);
+  EXPECT_THROW(store.add_frame("b", 0, 0, frame), StoreUnwritable);
 
   store.finish("a", JobState::failed, 3.0, "", "");  // in place: it needs no new page
   EXPECT_TRUE(store.health().writable);

@@ -48,5 +48,18 @@ TEST(LineFramer, ALineOfExactlyTheLimitIsAccepted) {
   EXPECT_EQ(c.oversize, 1);
 }
 
+TEST(LineFramer, KnowsWhenALineIsUnderWay) {
+  LineFramer framer(8);
+  EXPECT_FALSE(framer.mid_line());
+  feed_all(framer, {"{\"a\""});
+  EXPECT_TRUE(framer.mid_line());
+  feed_all(framer, {":1}\n"});
+  EXPECT_FALSE(framer.mid_line());
+  feed_all(framer, {"0123456789"});  // over the limit: skipped to its newline, still under way
+  EXPECT_TRUE(framer.mid_line());
+  feed_all(framer, {"\n"});
+  EXPECT_FALSE(framer.mid_line());
+}
+
 }  // namespace
 }  // namespace grainstorm::server

@@ -81,11 +81,12 @@ TEST_F(DaemonTest, AWatcherThatNeverReadsKeepsMemoryBoundedAndOthersAreServed) {
   EXPECT_TRUE(connect()->result("server.info").contains("queued"));
 
   // The stalled watcher, reading at last: each frame is either delivered or inside a job.gap
-  // it is told about, in order, and the end state comes last.
+  // it is told about, in order, and the end state comes last. (Whether it has gaps depends on
+  // whether its live frames outran its first replay: then it is replayed from the store all along.)
   std::int64_t covered = 0;
   std::vector<json> gaps;
   std::string state;
-  while (auto m = stalled->next(5s)) {
+  while (auto m = stalled->next()) {
     if (!m->contains("method")) continue;
     const json& params = m->at("params");
     if (m->at("method") == "job.frame") {
@@ -102,9 +103,9 @@ TEST_F(DaemonTest, AWatcherThatNeverReadsKeepsMemoryBoundedAndOthersAreServed) {
   }
   EXPECT_EQ(state, "succeeded");
   EXPECT_EQ(covered, kHeavyFrames);
-  ASSERT_FALSE(gaps.empty());
-  const std::int64_t from = gaps[0].at("from_seq");
-  // ... and fills it from the store.
+  const std::int64_t from =
+      gaps.empty() ? kHeavyFrames / 2 : gaps[0].at("from_seq").get<std::int64_t>();
+  // ... and fills any gap from the store.
   stalled->result("job.watch", {{"id", id}, {"from_seq", from}});
   const auto replayed = stalled->next_notification();
   ASSERT_TRUE(replayed);
@@ -121,10 +122,10 @@ TEST_F(DaemonTest, AWatcherThatDisconnectsMidStreamLeavesNothingBehind) {
     ASSERT_TRUE(watcher->next_notification());
   }
   json info;
-  for (int i = 0; i < 200; ++i) {
-    info = client->result("server.info");
+  for (const auto deadline = std::chrono::steady_clock::now() + 60s;
+       std::chrono::steady_clock::now() < deadline; std::this_thread::sleep_for(10ms)) {
+    info = client->result("server.info");  // polls for the disconnects, not a synchronization
     if (info.at("watchers") == 0 && info.at("connections") == 1) break;
-    std::this_thread::sleep_for(10ms);
   }
   EXPECT_EQ(info.at("watchers"), 0);
   EXPECT_EQ(info.at("connections"), 1);

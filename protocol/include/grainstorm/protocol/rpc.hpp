@@ -23,7 +23,7 @@ inline constexpr int limit_exceeded = -32004;
 inline constexpr int job_not_finished = -32005;
 inline constexpr int id_conflict = -32006;
 inline constexpr int shutting_down = -32007;
-inline constexpr int store_full = -32008;
+inline constexpr int store_unavailable = -32008;
 }  // namespace code
 
 // The standard message of each code, so every error with one code reads the same.
