@@ -27,4 +27,4 @@ target_compile_definitions(server_daemon_tests PRIVATE
 target_link_libraries(server_daemon_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main
                       Threads::Threads grainstorm_warnings)
 add_dependencies(server_daemon_tests grainstormd grainstorm)
-gtest_discover_tests(server_daemon_tests PROPERTIES LABELS server TIMEOUT 120)
+gtest_discover_tests(server_daemon_tests PROPERTIES LABELS server TIMEOUT 300)

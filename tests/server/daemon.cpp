@@ -72,7 +72,7 @@ Daemon::Daemon(const std::filesystem::path& data, std::vector<std::string> args)
   if (rc != 0) throw std::runtime_error("cannot start " + argv_text[0]);
 
   const std::regex listening(R"(listening on .*:(\d+))");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline) {
     std::smatch m;
     const std::string text = slurp(out);

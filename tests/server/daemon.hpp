@@ -36,7 +36,7 @@ class Daemon {
   pid_t pid() const { return pid_; }
 
   // SIGTERM, then the exit status (-1 if killed by a signal or not gone within `limit`).
-  int terminate(std::chrono::milliseconds limit = std::chrono::seconds(10));
+  int terminate(std::chrono::milliseconds limit = std::chrono::seconds(60));
   void kill9();
   long rss_kib() const;  // resident memory, from /proc
   std::string log() const;

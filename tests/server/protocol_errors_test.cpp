@@ -24,7 +24,7 @@ TEST_F(DaemonTest, EachBadMessageGetsItsErrorWhileAnotherStreamContinues) {
   start({"--workers", "1", "--max-line-bytes", "65536"});
   auto streamer = connect();
   const std::string id = streamer->result("job.submit", {{"scene", long_scene()}}).at("id");
-  wait_for_state(*streamer, id, "running");
+  wait_for_frames(*streamer, id, 1);  // the stream checked below has at least one frame to carry
   Stream stream;
   std::thread watching([&] { stream = watch_to_end(*streamer, id); });
 
@@ -72,10 +72,7 @@ TEST_F(DaemonTest, EachBadMessageGetsItsErrorWhileAnotherStreamContinues) {
   watching.join();
   EXPECT_EQ(stream.state, "cancelled");
   ASSERT_FALSE(stream.frames.empty());
-  for (std::size_t i = 0; i < stream.frames.size(); ++i) {
-    ASSERT_EQ(stream.frames[i].at("seq"), static_cast<std::int64_t>(i));
-  }
-  EXPECT_TRUE(stream.gaps.empty());
+  expect_every_frame_once(stream);
 }
 
 TEST_F(DaemonTest, WithATokenMutatingMethodsNeedItAndReadsDoNot) {

@@ -1,11 +1,13 @@
 #include "rpc_socket.hpp"
 
 #include <arpa/inet.h>
+#include <errno.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <thread>
 
@@ -80,7 +82,7 @@ json RpcSocket::call(const std::string& method, json params) {
   const int id = next_id_++;
   send_line({{"jsonrpc", "2.0"}, {"id", id}, {"method", method}, {"params", std::move(params)}});
   for (;;) {
-    const auto line = read_line(20s);
+    const auto line = read_line(120s);
     if (!line) throw std::runtime_error("no response to " + method);
     json message = json::parse(*line);
     if (message.contains("method")) {
@@ -108,7 +110,23 @@ bool RpcSocket::closed_by_peer(std::chrono::milliseconds timeout) {
   pollfd p{fd_, POLLIN, 0};
   if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return false;
   char c;
-  return ::recv(fd_, &c, 1, MSG_PEEK) == 0;
+  const ssize_t n = ::recv(fd_, &c, 1, MSG_PEEK);
+  return n == 0 || (n < 0 && errno == ECONNRESET);
+}
+
+void expect_every_frame_once(const Stream& stream, std::int64_t from_seq) {
+  std::vector<std::pair<std::int64_t, std::int64_t>> covered;  // [first, last] runs, in seq order
+  for (const json& frame : stream.frames) covered.emplace_back(frame.at("seq"), frame.at("seq"));
+  for (const json& gap : stream.gaps) covered.emplace_back(gap.at("from_seq"), gap.at("to_seq"));
+  std::sort(covered.begin(), covered.end());
+  std::int64_t next = from_seq;
+  for (const auto& [first, last] : covered) {
+    ASSERT_EQ(first, next) << "frame " << next << " is missing, or came twice";
+    next = last + 1;
+  }
+  for (std::size_t i = 1; i < stream.frames.size(); ++i) {
+    ASSERT_LT(stream.frames[i - 1].at("seq"), stream.frames[i].at("seq")) << "out of order";
+  }
 }
 
 Stream watch_to_end(RpcSocket& socket, const std::string& id, std::int64_t from_seq,
@@ -135,6 +153,19 @@ Stream watch_to_end(RpcSocket& socket, const std::string& id, std::int64_t from_
   }
   ADD_FAILURE() << "no terminal job.state for " << id;
   return stream;
+}
+
+json wait_for_frames(RpcSocket& socket, const std::string& id, std::int64_t frames,
+                     std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  json status;
+  while (std::chrono::steady_clock::now() < deadline) {
+    status = socket.result("job.status", {{"id", id}});
+    if (status.at("progress").value("frames", 0) >= frames) return status;
+    std::this_thread::sleep_for(5ms);
+  }
+  ADD_FAILURE() << id << " never stored " << frames << " frame(s): " << status.dump();
+  return status;
 }
 
 json wait_for_state(RpcSocket& socket, const std::string& id, const std::string& state,

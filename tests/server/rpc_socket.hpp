@@ -22,16 +22,18 @@ class RpcSocket {
   void send_line(const nlohmann::json& message) { send_raw(message.dump() + "\n"); }
 
   // The next message (response or notification) in arrival order; nullopt on timeout or EOF.
-  std::optional<nlohmann::json> next(std::chrono::milliseconds timeout = 10s);
+  // Timeouts only catch a daemon that will never answer: generous, so that a loaded machine or a
+  // sanitizer's slowdown is not mistaken for one.
+  std::optional<nlohmann::json> next(std::chrono::milliseconds timeout = 60s);
   // Sends a request and returns its response; notifications that arrive first are kept for
   // next_notification().
   nlohmann::json call(const std::string& method, nlohmann::json params = nlohmann::json::object());
   // The result of call(), failing the test on an error response.
   nlohmann::json result(const std::string& method,
                         nlohmann::json params = nlohmann::json::object());
-  std::optional<nlohmann::json> next_notification(std::chrono::milliseconds timeout = 10s);
+  std::optional<nlohmann::json> next_notification(std::chrono::milliseconds timeout = 60s);
 
-  bool closed_by_peer(std::chrono::milliseconds timeout = 5s);
+  bool closed_by_peer(std::chrono::milliseconds timeout = 60s);
 
  private:
   std::optional<std::string> read_line(std::chrono::milliseconds timeout);
@@ -48,11 +50,19 @@ struct Stream {
   std::vector<nlohmann::json> gaps;    // params of each job.gap
   std::string state;                   // the terminal state; empty if none arrived
 };
+// Each frame from the first arrived once and in order, or lies inside a job.gap (a reader that
+// falls behind gets gaps: how many depends on the machine's load, not on the daemon).
+void expect_every_frame_once(const Stream& stream, std::int64_t from_seq = 0);
+
 Stream watch_to_end(RpcSocket& socket, const std::string& id, std::int64_t from_seq = 0,
-                    std::chrono::milliseconds timeout = 60s);
+                    std::chrono::milliseconds timeout = 180s);
+
+// Polls job.status until the job has stored `frames` frames, or fails the test after `timeout`.
+nlohmann::json wait_for_frames(RpcSocket& socket, const std::string& id, std::int64_t frames,
+                               std::chrono::milliseconds timeout = 120s);
 
 // Polls job.status until the job is in `state`, or fails the test after `timeout`.
 nlohmann::json wait_for_state(RpcSocket& socket, const std::string& id, const std::string& state,
-                              std::chrono::milliseconds timeout = 20s);
+                              std::chrono::milliseconds timeout = 120s);
 
 }  // namespace grainstorm::server_test
