@@ -21,6 +21,7 @@ class DaemonTest : public ::testing::Test {
   std::unique_ptr<RpcSocket> connect(int receive_buffer_bytes = 0) const {
     return std::make_unique<RpcSocket>(daemon->port(), receive_buffer_bytes);
   }
+  std::filesystem::path store_file() const { return tmp.path() / "data" / "grainstorm.db"; }
   void TearDown() override {
     if (daemon && daemon->pid() > 0) {
       EXPECT_EQ(daemon->terminate(), 0);

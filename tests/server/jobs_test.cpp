@@ -157,5 +157,51 @@ TEST_F(DaemonTest, AClientChosenIdMakesSubmitIdempotent) {
   EXPECT_TRUE(client->result("job.list", {{"state", "queued"}}).at("jobs").empty());
 }
 
+TEST_F(DaemonTest, FinishedJobsAreKeptUpToTheRetentionAndDeletedWithTheToken) {
+  const auto token_file = tmp.path() / "token";
+  std::ofstream(token_file) << "s3cret\n";
+  const std::vector<std::string> flags{
+      "--workers", "1", "--keep-finished", "2", "--token-file", token_file.string()};
+  start(flags);
+  auto client = connect();
+  std::vector<std::string> ids;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    ids.push_back(
+        client->result("job.submit", {{"scene", tiny_scene(seed, 300, 100)}, {"token", "s3cret"}})
+            .at("id"));
+    wait_for_state(*client, ids.back(), "succeeded");
+  }
+  // The first to finish went when the third did.
+  const json listed = client->result("job.list").at("jobs");
+  ASSERT_EQ(listed.size(), 2u);
+  EXPECT_EQ(listed[0].at("id"), ids[2]);
+  EXPECT_EQ(listed[1].at("id"), ids[1]);
+  EXPECT_EQ(client->call("job.status", {{"id", ids[0]}}).at("error").at("code"), -32001);
+
+  const std::string running =
+      client->result("job.submit", {{"scene", long_scene()}, {"token", "s3cret"}}).at("id");
+  wait_for_state(*client, running, "running");
+  EXPECT_EQ(client->call("job.delete", {{"id", ids[1]}}).at("error").at("code"), -32003);
+  const json unfinished = client->call("job.delete", {{"id", running}, {"token", "s3cret"}});
+  EXPECT_EQ(unfinished.at("error").at("code"), -32005);
+  EXPECT_EQ(unfinished.at("error").at("data").at("state"), "running");
+  EXPECT_EQ(client->result("job.delete", {{"id", ids[1]}, {"token", "s3cret"}}).at("deleted"),
+            true);
+  EXPECT_EQ(client->call("job.watch", {{"id", ids[1]}}).at("error").at("code"), -32001);
+  EXPECT_EQ(
+      client->call("job.delete", {{"id", ids[1]}, {"token", "s3cret"}}).at("error").at("code"),
+      -32001);
+  client->result("job.cancel", {{"id", running}, {"token", "s3cret"}});
+  wait_for_state(*client, running, "cancelled");
+
+  // A restart with a smaller retention applies it at once.
+  client.reset();
+  ASSERT_EQ(daemon->terminate(), 0);
+  start({"--workers", "1", "--keep-finished", "1"});
+  const json kept = connect()->result("job.list").at("jobs");
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].at("id"), running);  // it finished last
+}
+
 }  // namespace
 }  // namespace grainstorm::server_test

@@ -121,5 +121,52 @@ TEST_F(DaemonTest, SceneAndConnectionLimitsAreClearErrors) {
   EXPECT_TRUE(client->result("server.info").contains("limits"));
 }
 
+TEST_F(DaemonTest, OutOfRangeIntegersHugeNumbersAndDuplicateKeysAreRejectedNotBent) {
+  start({"--workers", "1"});
+  auto client = connect();
+  const std::string scene = tiny_scene(1, 300, 100).dump();
+  // 2^64 - 1 once wrapped to a priority of -1.
+  client->send_raw(R"({"jsonrpc":"2.0","id":1,"method":"job.submit","params":{"priority":)"
+                   R"(18446744073709551615,"scene":)" +
+                   scene + "}}\n");
+  const json priority = next_response(*client);
+  EXPECT_EQ(error_code(priority), -32602);
+  EXPECT_EQ(priority.at("error").at("data").at("path"), "/priority");
+  // An id above 2^64 reads as a double and would come back rounded.
+  client->send_raw(R"({"jsonrpc":"2.0","id":18446744073709551616,"method":"server.info"})"
+                   "\n");
+  const json big_id = next_response(*client);
+  EXPECT_EQ(error_code(big_id), -32600);
+  EXPECT_TRUE(big_id.at("id").is_null());
+  client->send_raw(R"({"jsonrpc":"2.0","id":18446744073709551615,"method":"server.info"})"
+                   "\n");
+  EXPECT_EQ(next_response(*client).at("id"), 18446744073709551615u);
+  // 1e999 is malformed JSON; of two values for one key, which would count?
+  client->send_raw(R"({"jsonrpc":"2.0","id":3,"method":"job.submit","params":{"scene":)"
+                   R"({"grains":{"count":5},"seed":1e999}}})"
+                   "\n");
+  EXPECT_EQ(error_code(next_response(*client)), -32700);
+  client->send_raw(R"({"jsonrpc":"2.0","id":4,"method":"job.submit","params":{"scene":)"
+                   R"({"grains":{"count":5},"seed":1,"seed":2}}})"
+                   "\n");
+  const json twice = next_response(*client);
+  EXPECT_EQ(error_code(twice), -32700);
+  EXPECT_EQ(twice.at("error").at("data").at("path"), "/params/scene/seed");
+  EXPECT_TRUE(client->result("job.list").at("jobs").empty());  // nothing was queued
+}
+
+TEST_F(DaemonTest, ListeningBeyondLoopbackWithoutATokenIsWarnedAboutAtStart) {
+  const std::string warning = "without --token-file: anyone who can reach this port";
+  start({"--workers", "1", "--listen", "0.0.0.0"});
+  EXPECT_NE(daemon->log().find(warning), std::string::npos) << daemon->log();
+  EXPECT_TRUE(connect()->result("server.info").contains("auth"));
+  ASSERT_EQ(daemon->terminate(), 0);
+  const auto token_file = tmp.path() / "token";
+  std::ofstream(token_file) << "s3cret\n";
+  std::filesystem::remove(tmp.path() / "daemon.log");
+  start({"--workers", "1", "--listen", "0.0.0.0", "--token-file", token_file.string()});
+  EXPECT_EQ(daemon->log().find(warning), std::string::npos) << daemon->log();
+}
+
 }  // namespace
 }  // namespace grainstorm::server_test
