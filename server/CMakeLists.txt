@@ -3,7 +3,9 @@ find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
 
-add_library(grainstorm_server STATIC
+# The daemon without its sockets (store, jobs, dispatch, methods), and with them (sessions, the
+# listener): the fuzzers need only the first.
+add_library(grainstorm_rpc STATIC
   dispatcher.cpp
   frame_hub.cpp
   job.cpp
@@ -12,20 +14,21 @@ add_library(grainstorm_server STATIC
   job_runner.cpp
   job_store.cpp
   line_framer.cpp
-  listener.cpp
   methods.cpp
   notifications.cpp
   options.cpp
   params.cpp
-  session.cpp
   sqlite.cpp)
-target_include_directories(grainstorm_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(grainstorm_server PUBLIC GRAINSTORM_VERSION="${PROJECT_VERSION}"
-                           BOOST_ASIO_NO_DEPRECATED)
-target_link_libraries(grainstorm_server
-  PUBLIC grainstorm_protocol Boost::headers spdlog::spdlog SQLite::SQLite3 CLI11::CLI11
-         Threads::Threads
+target_include_directories(grainstorm_rpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(grainstorm_rpc PUBLIC GRAINSTORM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(grainstorm_rpc
+  PUBLIC grainstorm_protocol spdlog::spdlog SQLite::SQLite3 CLI11::CLI11 Threads::Threads
   PRIVATE grainstorm_warnings)
+
+add_library(grainstorm_server STATIC listener.cpp session.cpp)
+target_compile_definitions(grainstorm_server PUBLIC BOOST_ASIO_NO_DEPRECATED)
+target_link_libraries(grainstorm_server PUBLIC grainstorm_rpc Boost::headers
+                      PRIVATE grainstorm_warnings)
 
 # GCC 12 warns (-Wtsan) that ThreadSanitizer does not model the atomic_thread_fence in Asio's
 # fenced blocks; those sit beside the scheduler's mutexes, which it does model.

@@ -8,7 +8,7 @@
 
 #include "dispatcher.hpp"
 #include "job_manager.hpp"
-#include "session.hpp"
+#include "session_limits.hpp"
 
 namespace grainstorm::server {
 
