@@ -152,13 +152,17 @@ TEST_F(DaemonTest, AClientThatStopsReadingIsClosedAtTheWriteTimeout) {
   EXPECT_EQ(watch_to_end(*client, id).state, "succeeded");  // 40 MB of frames in the store
   auto stalled = connect(4096);
   stalled->send_line(request(1, "job.watch", {{"id", id}}));
-  // Closed by the daemon: only the client's own connection is left.
-  const auto deadline = std::chrono::steady_clock::now() + 120s;
-  while (client->result("server.info").at("connections") != 1 &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(10ms);  // polls for the close, not a synchronization
-  }
-  EXPECT_EQ(client->result("server.info").at("connections"), 1);
+  // Watching, then closed by the daemon: only the client's own connection is left.
+  const auto count_becomes = [&](int watchers, int connections) {
+    const auto deadline = std::chrono::steady_clock::now() + 120s;
+    for (json info;; std::this_thread::sleep_for(10ms)) {  // polls, not a synchronization
+      info = client->result("server.info");
+      if (info.at("watchers") == watchers && info.at("connections") == connections) return true;
+      if (std::chrono::steady_clock::now() > deadline) return false;
+    }
+  };
+  EXPECT_TRUE(count_becomes(1, 2));
+  EXPECT_TRUE(count_becomes(0, 1));
 }
 
 // Another process holding the store's write lock: the write waits for it, nothing else does.
