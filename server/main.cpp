@@ -74,10 +74,11 @@ int serve(gs::Options& options) {
                                   gs::unix_now()};
   gs::add_methods(dispatcher, context);
   asio::thread_pool request_pool(options.request_threads);
+  asio::thread_pool bulk_lane(1);
   asio::thread_pool write_lane(1);  // writes wait for the store one at a time anyway
-  listener =
-      std::make_shared<gs::Listener>(io, gs::Session::Pools{request_pool, write_lane}, endpoint,
-                                     dispatcher, jobs, options.session, options.max_connections);
+  const gs::Session::Pools pools{request_pool, bulk_lane, write_lane};
+  listener = std::make_shared<gs::Listener>(io, pools, endpoint, dispatcher, jobs, options.session,
+                                            options.max_connections);
   listener->start();
 
   std::promise<int> stop_signal;
@@ -103,6 +104,7 @@ int serve(gs::Options& options) {
   io.stop();
   join(io_threads);
   request_pool.join();
+  bulk_lane.join();
   write_lane.join();
   spdlog::info("stopped");
   return 0;

@@ -24,6 +24,8 @@ constexpr std::int64_t kReplayChunk = 64;
 // requests holds at most this and one line in the daemon. Each line counts its bookkeeping too.
 constexpr std::size_t kInboxBytes = 64 * 1024;
 constexpr std::size_t kRequestOverhead = 64;
+// Lines longer than this go to the bulk lane.
+constexpr std::size_t kBulkLineBytes = 64 * 1024;
 
 SharedLine line_of(std::string text) {
   text += '\n';
@@ -72,6 +74,7 @@ Session::Session(Socket socket, Pools pools, const Dispatcher& dispatcher, JobMa
                  SessionLimits limits, Counter queued_bytes, std::function<void()> on_close)
     : socket_(std::move(socket)),
       pool_(pools.requests),
+      bulk_lane_(pools.bulk),
       write_lane_(pools.writes),
       dispatcher_(dispatcher),
       jobs_(jobs),
@@ -164,6 +167,13 @@ void Session::run_request(Request request) {
   for (const auto& [job_id, watch] : watches_) watching.insert(job_id);
   Call call(jobs_.store(), std::move(watching), limits_.max_watches,
             limits_.stream_buffer_bytes - outbox_bytes_);
+  // A long line (a scene of explicit grains) is parsed and run on the bulk lane, so that it holds
+  // up only other long lines, and only one is held parsed at a time.
+  if (request.line.size() > kBulkLineBytes) {
+    asio::post(bulk_lane_, [self = shared_from_this(), line = std::move(request.line),
+                            call = std::move(call)]() mutable { self->handle(line, call); });
+    return;
+  }
   asio::post(pool_, [self = shared_from_this(), line = std::move(request.line),
                      call = std::move(call)]() mutable {
     auto parsed = Dispatcher::parse(line);
@@ -171,17 +181,28 @@ void Session::run_request(Request request) {
       self->answered(std::move(*answer), call);
     } else if (self->dispatcher_.writes(std::get<json>(parsed))) {
       // Writes may wait for the store (its lock, a checkpoint, a slow disk): on their own lane,
-      // so that reads never queue behind them.
+      // so that reads never queue behind them. The text goes there, not the parsed message,
+      // which may be ten times its size.
       asio::post(self->write_lane_,
-                 [self, message = std::move(std::get<json>(parsed)),
-                  call = std::move(call)]() mutable { self->respond(message, call); });
+                 [self, line = std::move(line), call = std::move(call)]() mutable {
+                   self->handle(line, call);
+                 });
     } else {
       self->respond(std::get<json>(parsed), call);
     }
   });
 }
 
-// On the pool or the write lane.
+void Session::handle(const std::string& line, Call& call) {
+  auto parsed = Dispatcher::parse(line);
+  if (auto* answer = std::get_if<std::string>(&parsed)) {
+    answered(std::move(*answer), call);
+  } else {
+    respond(std::get<json>(parsed), call);
+  }
+}
+
+// On the pool or a lane.
 void Session::respond(const json& message, Call& call) {
   std::optional<std::string> answer;
   try {

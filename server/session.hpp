@@ -36,10 +36,13 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   using Clock = std::chrono::steady_clock;
 
   using Counter = std::shared_ptr<std::atomic<std::size_t>>;
-  // Where a session's blocking work runs: requests and replay reads on `requests`, requests that
-  // write to the store on `writes`.
+  // Where a session's blocking work runs: requests and replay reads on `requests`; lines over
+  // 64 KiB, parsed and run, on `bulk`; the other requests that write to the store on `writes`.
+  // The lanes are one thread each: a long line or a write that waits for the store holds up only
+  // its own kind.
   struct Pools {
     boost::asio::thread_pool& requests;
+    boost::asio::thread_pool& bulk;
     boost::asio::thread_pool& writes;
   };
   // `queued_bytes` sums the outboxes of every session (server.info shows it); `on_close` runs when
@@ -85,6 +88,7 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   void on_read(const boost::system::error_code& ec, std::size_t n);
   void pump();
   void run_request(Request request);
+  void handle(const std::string& line, Call& call);
   void respond(const nlohmann::json& message, Call& call);
   void answered(std::optional<std::string> answer, Call& call);
   void on_answer(std::optional<std::string> answer, std::vector<WatchStart> starts);
@@ -117,6 +121,7 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
 
   Socket socket_;
   boost::asio::thread_pool& pool_;
+  boost::asio::thread_pool& bulk_lane_;
   boost::asio::thread_pool& write_lane_;
   const Dispatcher& dispatcher_;
   JobManager& jobs_;
