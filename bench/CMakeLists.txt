@@ -25,3 +25,16 @@ target_link_libraries(micro PRIVATE grainstorm_core benchmark::benchmark grainst
 add_executable(soak soak.cpp)
 target_link_libraries(soak PRIVATE grainstorm_protocol grainstorm_warnings)
 target_compile_definitions(soak PRIVATE GRAINSTORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+
+# What a third client sees while others lean on the daemon (docs/server.md, Limits). It starts
+# grainstormd with the server tests' helper and looks into its store with theirs.
+if(TARGET grainstormd)
+  find_package(SQLite3 REQUIRED)
+  add_executable(hostile_load hostile_load.cpp ${PROJECT_SOURCE_DIR}/tests/server/daemon.cpp
+                              ${PROJECT_SOURCE_DIR}/tests/server/store_probe.cpp)
+  target_include_directories(hostile_load PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+  target_compile_definitions(hostile_load PRIVATE GRAINSTORMD="$<TARGET_FILE:grainstormd>")
+  target_link_libraries(hostile_load PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3
+                                             Threads::Threads grainstorm_warnings)
+  add_dependencies(hostile_load grainstormd)
+endif()
