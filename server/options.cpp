@@ -63,7 +63,7 @@ void add_options(CLI::App& app, Options& o) {
   add_seconds(app, "--idle-timeout", o.session.idle_timeout,
               "Seconds a connection may stay without a request, a watch or anything to send");
   add_seconds(app, "--write-timeout", o.session.write_timeout,
-              "Seconds a write to a client may take before the connection is closed");
+              "Seconds a write to a client may go without progress before it is closed");
   app.add_option("--max-watches", o.session.max_watches, "Jobs one connection may watch at once")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

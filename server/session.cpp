@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <boost/asio/post.hpp>
-#include <boost/asio/write.hpp>
 #include <utility>
 
 #include "grainstorm/protocol/rpc.hpp"
@@ -295,23 +294,31 @@ bool Session::fits(const std::string& line) const {
   return outbox_.empty() || outbox_bytes_ + line.size() <= limits_.stream_buffer_bytes;
 }
 
+// A piece at a time, so that the write timeout measures progress: a slow reader that keeps reading
+// is not cut off in the middle of a big line.
 void Session::write_next() {
   writing_ = true;
   write_progress_ = Clock::now();
-  asio::async_write(socket_, asio::buffer(*outbox_.front()),
-                    [self = shared_from_this()](const boost::system::error_code& ec, std::size_t) {
-                      self->on_write(ec);
-                    });
+  const std::string& line = *outbox_.front();
+  socket_.async_write_some(asio::buffer(line.data() + written_, line.size() - written_),
+                           [self = shared_from_this()](const boost::system::error_code& ec,
+                                                       std::size_t n) { self->on_write(ec, n); });
   rearm();
 }
 
-void Session::on_write(const boost::system::error_code& ec) {
+void Session::on_write(const boost::system::error_code& ec, std::size_t n) {
   writing_ = false;
   if (ec || closed_) {
     shut();
     return;
   }
   last_activity_ = Clock::now();
+  written_ += n;
+  if (written_ < outbox_.front()->size()) {
+    write_next();
+    return;
+  }
+  written_ = 0;
   outbox_bytes_ -= outbox_.front()->size();
   *queued_bytes_ -= outbox_.front()->size();
   outbox_.pop_front();

@@ -98,7 +98,7 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   void send(SharedLine line);
   bool fits(const std::string& line) const;
   void write_next();
-  void on_write(const boost::system::error_code& ec);
+  void on_write(const boost::system::error_code& ec, std::size_t n);
   void drained();
   void shut();
   void end_with(const std::string& reason, std::chrono::seconds limit);
@@ -138,6 +138,7 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   std::string last_replayed_;  // replays take turns between the watches
   std::deque<SharedLine> outbox_;
   std::size_t outbox_bytes_ = 0;
+  std::size_t written_ = 0;  // of the outbox's front line
   bool writing_ = false;
   bool ending_ = false;  // a farewell error is being written; then the connection closes
   bool closed_ = false;

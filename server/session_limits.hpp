@@ -16,7 +16,8 @@ struct SessionLimits {
   std::chrono::seconds request_timeout{30};
   // A connection with no request, no watch and nothing to send is closed after this.
   std::chrono::seconds idle_timeout{300};
-  // A write that makes no progress for this long closes the connection (clients that never read).
+  // A write that makes no progress for this long closes the connection (a client that stopped
+  // reading).
   std::chrono::seconds write_timeout{120};
 };
 
