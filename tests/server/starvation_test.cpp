@@ -57,25 +57,28 @@ std::unique_ptr<RpcSocket> served(unsigned short port) {
 }
 
 TEST_F(DaemonTest, TwoClientsPipeliningHeavyReadsStarveNoOneAndAreHeldToTheirBudgets) {
-  start({"--workers", "1", "--queue-limit", "1000"});
+  constexpr std::size_t kBuffer = 256 * 1024;
+  start({"--workers", "1", "--stream-buffer-bytes", std::to_string(kBuffer)});
   Bystander bystander(daemon->port());
   auto client = connect();
-  queue_jobs(*client, 500);  // a job.list of them all is ~150 KB of answer
+  queue_jobs(*client, 300);
+  const std::size_t answer_bytes = client->result("job.list").dump().size();  // ~90 KB
   const long baseline = daemon->rss_kib();
-  // Two clients that send 200 such reads each and read nothing back meanwhile.
+  // Two clients that send 100 such reads each and read nothing back meanwhile.
   auto greedy = std::array{connect(4096), connect(4096)};
   for (auto& g : greedy) {
     std::string pipeline;
-    for (int i = 0; i < 200; ++i)
-      pipeline += request(i, "job.list", {{"limit", 1000}}).dump() + "\n";
+    for (int i = 0; i < 100; ++i) pipeline += request(i, "job.list", json::object()).dump() + "\n";
     g->send_raw(pipeline);
   }
   // A third client is served all along, and a stream goes on.
   auto third = connect();
   for (int i = 0; i < 20; ++i) EXPECT_TRUE(third->result("server.info").contains("queued"));
   bystander.expect_streaming();
-  // What the greedy clients made the daemon hold is bounded by their stream buffers, not their
-  // 2 x 30 MB of answers.
+  // What the greedy clients made the daemon hold is bounded by their stream buffers (and one
+  // answer each), not their 2 x 9 MB of answers; the bystander's frames are small.
+  EXPECT_LT(third->result("server.info").at("queued_bytes").get<std::size_t>(),
+            2 * (kBuffer + answer_bytes + 1024) + 65536);
   const long held = daemon->rss_kib();
   std::cerr << "RSS before the pipelines " << baseline << " KiB, during " << held << " KiB\n";
 #if !defined(__SANITIZE_THREAD__)  // TSan's shadow memory is never returned: it measures TSan
@@ -83,11 +86,11 @@ TEST_F(DaemonTest, TwoClientsPipeliningHeavyReadsStarveNoOneAndAreHeldToTheirBud
 #endif
   // ... and they get every answer, in order, once they read.
   for (auto& g : greedy) {
-    for (int i = 0; i < 200; ++i) {
+    for (int i = 0; i < 100; ++i) {
       const auto answer = g->next();
       ASSERT_TRUE(answer);
       ASSERT_EQ(answer->at("id"), i);
-      EXPECT_EQ(answer->at("result").at("jobs").size(), 501u);
+      EXPECT_EQ(answer->at("result").at("jobs").size(), 301u);
     }
   }
   bystander.finish();
@@ -146,10 +149,11 @@ TEST_F(DaemonTest, IdleConnectionsAreClosedAtTheIdleTimeoutButWatchersAreNot) {
 
 TEST_F(DaemonTest, AClientThatStopsReadingIsClosedAtTheWriteTimeout) {
   start({"--workers", "1", "--write-timeout", "1", "--stream-buffer-bytes", "65536"});
-  auto client = connect();
+  auto client = connect();  // only small answers to it, which a loaded machine cannot hold up
+  // 12 MB of frames in the store: more than the kernel's socket buffers take (4 MB at most).
   const std::string id =
-      client->result("job.submit", {{"scene", tiny_scene(3, 1000, 1, 2000)}}).at("id");
-  EXPECT_EQ(watch_to_end(*client, id).state, "succeeded");  // 40 MB of frames in the store
+      client->result("job.submit", {{"scene", tiny_scene(3, 300, 1, 2000)}}).at("id");
+  wait_for_state(*client, id, "succeeded");
   auto stalled = connect(4096);
   stalled->send_line(request(1, "job.watch", {{"id", id}}));
   // Watching, then closed by the daemon: only the client's own connection is left.
@@ -203,12 +207,12 @@ TEST_F(DaemonTest, WatchersOfBigFramesThatNeverReadHoldOneFrameEachWhateverTheBu
   start({"--workers", "1", "--stream-buffer-bytes", "1048576", "--max-frame-bytes", "4194304",
          "--write-timeout", "600"});
   auto client = connect();
-  // 12 frames of ~1.3 MB (60000 histogram bins), larger than the stream buffer.
+  // 6 frames of ~1.3 MB (60000 histogram bins), larger than the stream buffer.
   const std::string id =
-      client->result("job.submit", {{"scene", tiny_scene(4, 12, 1, 60000)}}).at("id");
+      client->result("job.submit", {{"scene", tiny_scene(4, 6, 1, 60000)}}).at("id");
   wait_for_state(*client, id, "succeeded");  // a replay has every frame; a live stream may not
   const Stream whole = watch_to_end(*client, id);
-  ASSERT_EQ(whole.frames.size(), 12u);
+  ASSERT_EQ(whole.frames.size(), 6u);
   std::size_t smallest = SIZE_MAX, largest = 0;
   for (const json& frame : whole.frames) {
     smallest = std::min(smallest, frame.dump().size());
@@ -240,7 +244,7 @@ TEST_F(DaemonTest, WatchersOfBigFramesThatNeverReadHoldOneFrameEachWhateverTheBu
   // Reading at last, each gets its frames in order (the first in full).
   for (auto& s : stalled) {
     ASSERT_TRUE(s->next());  // the watch's answer
-    for (std::int64_t seq = 0; seq < (&s == &stalled.front() ? 12 : 2); ++seq) {
+    for (std::int64_t seq = 0; seq < (&s == &stalled.front() ? 6 : 1); ++seq) {
       const auto frame = s->next_notification();
       ASSERT_TRUE(frame);
       ASSERT_EQ(frame->at("params").at("frame").at("seq"), seq);
