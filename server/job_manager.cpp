@@ -228,6 +228,12 @@ std::optional<std::string> JobManager::paused(std::string_view id) const {
   return it == running_.end() ? std::nullopt : it->second->paused;
 }
 
+SharedLine JobManager::pause_notice(std::string_view id) const {
+  std::lock_guard lock(running_mutex_);
+  const auto it = running_.find(id);
+  return it == running_.end() ? nullptr : it->second->pause_notice;
+}
+
 void JobManager::work() {
   std::shared_ptr<Running> running;
   while (auto job = queue_.pop([&](const QueuedJob& j) { running = claim(j); })) {
@@ -326,12 +332,15 @@ bool JobManager::persist(const std::string& id, JobState state, const std::funct
 
 void JobManager::set_paused(const std::string& id, JobState state,
                             std::optional<std::string> reason) {
+  const SharedLine notice = reason ? paused_line(id, state, *reason) : nullptr;
   {
     std::lock_guard lock(running_mutex_);
-    if (const auto it = running_.find(id); it != running_.end()) it->second->paused = reason;
+    if (const auto it = running_.find(id); it != running_.end()) {
+      it->second->paused = reason;
+      it->second->pause_notice = notice;
+    }
   }
-  hub_.publish_state(id, state,
-                     reason ? paused_line(id, state, *reason) : state_line(id, state, ""));
+  hub_.publish_state(id, state, notice ? notice : state_line(id, state, ""));
   if (reason) spdlog::warn("job {} paused: {}", id, *reason);
 }
 

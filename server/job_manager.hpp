@@ -70,6 +70,8 @@ class JobManager {
   void remove(std::string_view id);
   // Why a job is paused (it waits for the store to take writes); nullopt when it is not.
   std::optional<std::string> paused(std::string_view id) const;
+  // The job.state notification that announced the pause, for a watcher that joins during it.
+  SharedLine pause_notice(std::string_view id) const;
 
   // A worker thread's loop: runs jobs until stop(). Nothing a job does ends the loop.
   void work();
@@ -86,7 +88,8 @@ class JobManager {
  private:
   struct Running {
     std::atomic<bool> cancel{false};
-    std::optional<std::string> paused;  // guarded by running_mutex_
+    std::optional<std::string> paused;  // guarded by running_mutex_, as is pause_notice
+    SharedLine pause_notice;
   };
   class Hooks;
 

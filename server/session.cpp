@@ -370,6 +370,8 @@ void Session::start_watch(WatchStart start) {
   Watch& watch = it->second;
   watch = Watch{start.from_seq, true, -1, std::nullopt, watch.terminal};
   if (fresh) jobs_.hub().subscribe(start.job_id, shared_from_this());
+  // Read after the subscription: a pause before it is told here, any change after it comes live.
+  if (const SharedLine notice = jobs_.pause_notice(start.job_id)) send(notice);
   admit_frames(start.job_id, watch, start.frames);
 }
 
@@ -436,8 +438,10 @@ void Session::deliver_state(const std::string& job_id, JobState state, const Sha
   const auto it = watches_.find(job_id);
   if (closed_ || it == watches_.end()) return;
   Watch& watch = it->second;
+  // Other states go out as they come, replaying or not, whatever the budget: they say what the
+  // job does now, in one small line, a few times in a job's life.
   if (!is_terminal(state)) {
-    if (!watch.replaying && fits(*line)) send(line);
+    send(line);
     return;
   }
   if (!watch.terminal) watch.terminal = line;

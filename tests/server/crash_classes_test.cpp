@@ -172,7 +172,14 @@ TEST_F(CrashClassTest, AFullStorePausesJobsRefusesSubmitsServesReadsAndRecovers)
     ASSERT_TRUE(m);
     if (m->at("method") == "job.state" && m->at("params").contains("paused")) break;
   }
-  // Paused: said in its status and in the daemon's; reads, and streams of stored frames, go on.
+  // Paused: said to a watcher that joins now, in its status and in the daemon's; reads, and
+  // streams of stored frames, go on.
+  auto late = connect();
+  late->result("job.watch", {{"id", big}, {"from_seq", 1000000}});
+  const auto told = late->next_notification();
+  ASSERT_TRUE(told);
+  EXPECT_EQ(told->at("method"), "job.state");
+  EXPECT_TRUE(told->at("params").contains("paused")) << told->dump();
   const json status = client->result("job.status", {{"id", big}});
   EXPECT_EQ(status.at("state"), "running");
   EXPECT_NE(status.value("paused", "").find("full"), std::string::npos) << status.dump();
@@ -280,6 +287,12 @@ TEST_F(CrashClassTest, ADamagedStoreIsReportedAndOnlyTheReadsOfItsDamageFail) {
       }
     }
   }
+  // The CLI says so, and fails.
+  const cli_test::Scratch scratch;
+  const auto watching = cli_test::run(
+      scratch, {"watch", damaged, "--server", "127.0.0.1:" + std::to_string(daemon->port())});
+  EXPECT_EQ(watching.exit_code, 1);
+  EXPECT_NE(watching.err.find("Internal error"), std::string::npos) << watching.err;
   Bystander bystander(daemon->port());
   EXPECT_EQ(connect()->result("server.info").value("name", ""), "grainstormd");
   bystander.expect_streaming();
@@ -352,6 +365,10 @@ TEST_F(CrashClassTest, ABatchBuildsNoAnswerBeyondItsBudget) {
   const json rest = client->result("job.list", {{"before", first.at("next")}});
   EXPECT_EQ(first.at("jobs").size() + rest.at("jobs").size(), 1001u);  // and the bystander's
   EXPECT_TRUE(rest.at("next").is_null());
+  const cli_test::Scratch scratch;  // the CLI lists every page
+  const auto every_page = cli_test::run(
+      scratch, {"list", "--json", "--server", "127.0.0.1:" + std::to_string(daemon->port())});
+  EXPECT_EQ(cli_test::lines(every_page.out).size(), 1001u);
   expect_survived(bystander);
   bystander.finish();
 }
