@@ -42,6 +42,10 @@ TEST_F(ClientCommandsTest, SubmitWatchJsonPrintsTheSameFramesAsRunAndExitsZero) 
   EXPECT_EQ(grainstorm({"result", "c-1", "--json"}).exit_code, 0);
   EXPECT_NE(grainstorm({"list", "--state", "succeeded"}).out.find("c-1"), std::string::npos);
   EXPECT_EQ(grainstorm({"info"}).exit_code, 0);
+  EXPECT_EQ(grainstorm({"delete", "c-1"}).exit_code, 0);
+  const auto gone = grainstorm({"status", "c-1"});
+  EXPECT_EQ(gone.exit_code, 1);
+  EXPECT_NE(gone.err.find("Unknown job"), std::string::npos) << gone.err;
 }
 
 TEST_F(ClientCommandsTest, ExitStatusFollowsTheJobAndErrorsAreReported) {
