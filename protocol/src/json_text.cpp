@@ -19,6 +19,7 @@ std::string without_prefix(const std::string& what) {
 }
 
 // Builds the document as nlohmann's own DOM parser does, checking depth and keys on the way.
+// Pointers are only spelled out for an error: every value placed costs no string.
 class StrictBuilder final : public nlohmann::json_sax<json> {
  public:
   StrictBuilder(json& root, std::size_t max_depth) : root_(root), max_depth_(max_depth) {}
@@ -31,13 +32,15 @@ class StrictBuilder final : public nlohmann::json_sax<json> {
   bool number_unsigned(number_unsigned_t value) override { return put(value); }
   bool number_float(number_float_t value, const string_t&) override { return put(value); }
   bool string(string_t& value) override { return put(std::move(value)); }
-  bool binary(binary_t&) override { return fail(path(), "binary values are not JSON"); }
+  bool binary(binary_t&) override { return fail(next_path(), "binary values are not JSON"); }
 
   bool start_object(std::size_t) override { return open(json::object()); }
   bool key(string_t& key) override {
-    json& object = *open_.back().value;
-    if (object.contains(key)) return fail(child_path(path(), key), "duplicate key");
-    key_ = std::move(key);
+    auto& members = open_.back().value->get_ref<json::object_t&>();
+    const auto [member, fresh] = members.emplace(std::move(key), nullptr);
+    key_ = &member->first;
+    if (!fresh) return fail(next_path(), "duplicate key");
+    member_ = &member->second;
     return true;
   }
   bool end_object() override { return close(); }
@@ -51,35 +54,43 @@ class StrictBuilder final : public nlohmann::json_sax<json> {
  private:
   struct Open {
     json* value;
-    std::string path;
+    std::string token;  // its key or index in the container around it
   };
 
-  std::string path() const { return open_.empty() ? std::string() : open_.back().path; }
-
-  // Where the next value goes, and its pointer.
-  std::pair<json*, std::string> place() {
-    if (open_.empty()) return {&root_, ""};
+  // Where the next value goes.
+  json* place() {
+    if (open_.empty()) return &root_;
     json& parent = *open_.back().value;
-    if (parent.is_array()) {
-      const std::string at = child_path(open_.back().path, std::to_string(parent.size()));
-      parent.push_back(nullptr);
-      return {&parent.back(), at};
-    }
-    return {&parent[key_], child_path(open_.back().path, key_)};
+    if (!parent.is_array()) return member_;
+    parent.push_back(nullptr);
+    return &parent.back();
+  }
+
+  // The key or index the next value takes in the innermost container.
+  std::string next_token() const {
+    const json& parent = *open_.back().value;
+    return parent.is_array() ? std::to_string(parent.size()) : *key_;
+  }
+
+  std::string next_path() const {
+    std::string path;
+    for (std::size_t i = 1; i < open_.size(); ++i) path = child_path(path, open_[i].token);
+    return open_.empty() ? path : child_path(path, next_token());
   }
 
   bool put(json value) {
-    *place().first = std::move(value);
+    *place() = std::move(value);
     return true;
   }
 
   bool open(json empty) {
     if (open_.size() >= max_depth_) {
-      return fail(place().second, "nested deeper than " + std::to_string(max_depth_) + " levels");
+      return fail(next_path(), "nested deeper than " + std::to_string(max_depth_) + " levels");
     }
-    auto [slot, at] = place();
+    std::string token = open_.empty() ? std::string() : next_token();
+    json* slot = place();
     *slot = std::move(empty);
-    open_.push_back({slot, std::move(at)});
+    open_.push_back({slot, std::move(token)});
     return true;
   }
 
@@ -95,8 +106,9 @@ class StrictBuilder final : public nlohmann::json_sax<json> {
 
   json& root_;
   const std::size_t max_depth_;
-  std::vector<Open> open_;  // the arrays and objects being filled, outermost first
-  std::string key_;         // the key of the next member of the innermost object
+  std::vector<Open> open_;            // the arrays and objects being filled, outermost first
+  const std::string* key_ = nullptr;  // the key of the innermost object's latest member
+  json* member_ = nullptr;            // where that member's value goes
   std::optional<JsonTextError> error_;
 };
 
