@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Every test area registers its tests with a label: `unit` (fast, also run under ASan/UBSan),
 # `physics` (longer acceptance runs, Release only), `server` (real daemon over sockets).
-set(test_areas core protocol cli analysis hardcases)
+set(test_areas core protocol cli analysis hardcases golden)
 if(GRAINSTORM_BUILD_SERVER)
   list(APPEND test_areas server)
 endif()
