@@ -33,7 +33,7 @@ const EffectStyle kStyles[] = {
     {"side_walls", [](const Scene& s) { return s.box.sides == Sides::walls; }, make_side_walls},
     {"lid", [](const Scene& s) { return s.box.lid.has_value(); }, make_lid},
     {"levitation_removal", [](const Scene& s) { return s.effects.levitation_removal.has_value(); },
-     [](const Scene& s, World&) { return make_levitation_removal(s); }},
+     make_levitation_removal},
 };
 
 }  // namespace

@@ -96,6 +96,10 @@ Frame measure_frame(World& w, std::int64_t seq) {
   f.collisions = w.counters.collisions;
   f.floor_hits = w.counters.floor_hits;
   if (s.effects.levitation_removal) f.removed = w.counters.removed;
+  if (!g.grow_to.empty()) {
+    f.growing = std::count_if(g.grow_to.begin(), g.grow_to.begin() + g.active,
+                              [](double r) { return r != 0.0; });
+  }
   f.max_overlap = w.max_overlap;
   w.max_overlap = 0.0;
   f.phi = solids_fraction(g, s);

@@ -25,6 +25,11 @@ struct GrainState {
   // Per-grain contact history (max overlap) against each plane wall; a wall allocates its slot.
   enum Wall { kFloor, kLid, kXLow, kXHigh, kYLow, kYHigh, kWallCount };
   std::array<std::vector<double>, kWallCount> wall_history;
+  // A grain that entered smaller than it is (levitation removal's immediate re-entry) grows to
+  // its radius: the radius it grows to, 0 once full grown; empty where no grain ever grows.
+  // Whatever must hold for the whole grain (the neighbour search, the stability bound) uses
+  // full_radius; the contacts use radius.
+  std::vector<double> grow_to;
   std::int64_t active = 0;
 
   std::int64_t size() const { return static_cast<std::int64_t>(x.size()); }
@@ -51,6 +56,9 @@ struct GrainState {
   }
 
   std::int64_t net_charge(std::int64_t i) const { return top[i] + bottom[i]; }
+  double full_radius(std::int64_t i) const {
+    return grow_to.empty() || grow_to[i] == 0.0 ? radius[i] : grow_to[i];
+  }
 
   // Reorders the active slots: new slot k holds what old slot order[k] held; the arrays are
   // shared out among the team's threads. Forces are left alone: grains are reordered only
@@ -60,8 +68,8 @@ struct GrainState {
     for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &radius, &mass, &inv_mass}) {
       tasks.emplace_back([v, &order](Scratch& s) { permute(*v, order, s.real); });
     }
-    for (auto& h : wall_history) {
-      if (!h.empty()) tasks.emplace_back([&h, &order](Scratch& s) { permute(h, order, s.real); });
+    for (auto* h : optional_arrays()) {
+      tasks.emplace_back([h, &order](Scratch& s) { permute(*h, order, s.real); });
     }
     tasks.emplace_back([this, &order](Scratch& s) { permute(id, order, s.id); });
     if (charged()) {
@@ -80,9 +88,7 @@ struct GrainState {
       std::swap((*v)[a], (*v)[b]);
     }
     std::swap(id[a], id[b]);
-    for (auto& h : wall_history) {
-      if (!h.empty()) std::swap(h[a], h[b]);
-    }
+    for (auto* h : optional_arrays()) std::swap((*h)[a], (*h)[b]);
     if (charged()) {
       std::swap(top[a], top[b]);
       std::swap(bottom[a], bottom[b]);
@@ -90,6 +96,16 @@ struct GrainState {
   }
 
  private:
+  // The optional per-grain arrays (wall histories, grow_to) that are allocated.
+  std::vector<std::vector<double>*> optional_arrays() {
+    std::vector<std::vector<double>*> out;
+    for (auto& h : wall_history) {
+      if (!h.empty()) out.push_back(&h);
+    }
+    if (!grow_to.empty()) out.push_back(&grow_to);
+    return out;
+  }
+
   // A scratch array keeps its capacity between calls, so reordering every rebuild allocates
   // nothing; each thread has its own.
   struct Scratch {

@@ -137,15 +137,16 @@ void NeighborList::find_stray_contacts(const GrainState& g, ThreadTeam& team) {
 }
 
 // A stray's watch: the grains that were, at the build, within r_i + r_j + skin of where the stray
-// is now. Until it moves another half skin, any grain that has not strayed and that it touches
-// is among them (the cells around it hold them all, the cells being a cutoff wide).
+// is now (full radii: a growing grain reaches no further than that). Until it moves another half
+// skin, any grain that has not strayed and that it touches is among them (the cells around it hold
+// them all, the cells being a cutoff wide).
 void NeighborList::watch(const GrainState& g, std::size_t k) {
   const std::uint32_t s = strays_[k];
   Watch& w = watches_[watch_of_[s]];
   w = {g.x[s], g.y[s], g.z[s], builds_, std::move(w.near)};
   w.near.clear();
   const double xs = g.x[s] - box_shift(g.x[s], lx_), ys = g.y[s] - box_shift(g.y[s], ly_);
-  const double zs = g.z[s], rs = g.radius[s] + skin_;
+  const double zs = g.z[s], rs = g.full_radius(s) + skin_;
   around(stray_cell_[k], [&](int cx, int cy, int cz_lo, int cz_hi) {
     const std::int64_t column = (std::int64_t{cy} * ncx_ + cx) * ncz_;
     const int lo = std::max(cz_lo, 0), hi = std::min(cz_hi, ncz_ - 1);
@@ -154,7 +155,7 @@ void NeighborList::watch(const GrainState& g, std::size_t k) {
       double dx = x0_[j] - xs, dy = y0_[j] - ys;
       dx += nearest_image(dx, lx_);
       dy += nearest_image(dy, ly_);
-      const double dz = z0s_[j] - zs, reach = rs + g.radius[j];
+      const double dz = z0s_[j] - zs, reach = rs + g.full_radius(j);
       if (dx * dx + dy * dy + dz * dz < reach * reach && j != s) {
         w.near.push_back(static_cast<std::uint32_t>(j));
       }
@@ -388,7 +389,7 @@ void NeighborList::copy_single_precision(const GrainState& g, ThreadTeam& team) 
       xf_[i] = static_cast<float>(g.x[i]);
       yf_[i] = static_cast<float>(g.y[i]);
       zf_[i] = static_cast<float>(g.z[i] - z0_);
-      rf_[i] = static_cast<float>(g.radius[i]);
+      rf_[i] = static_cast<float>(g.full_radius(i));  // a growing grain is paired at full size
     }
   });
   const double extent = std::max({lx_, ly_, wz_ * ncz_}) + cutoff_;

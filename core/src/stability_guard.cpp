@@ -25,7 +25,8 @@ double highest_centre(const GrainState& g) {
   return z;
 }
 
-// The contact with the largest overlap relative to its own bound (half the smaller diameter).
+// The contact with the largest overlap relative to its own bound (half the smaller diameter; a
+// growing grain's own, not the one it has grown to so far).
 struct WorstOverlap {
   double overlap = 0.0;
   double bound = 1.0;
@@ -46,7 +47,7 @@ WorstOverlap worst_pair(const World& w) {
       const double dy = g.y[j] + nl.image_dy_[nl.image_[k]] - g.y[i];
       const double dz = g.z[j] - g.z[i];
       const WorstOverlap c{g.radius[i] + g.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz),
-                           std::min(g.radius[i], g.radius[j]), i, j};
+                           std::min(g.full_radius(i), g.full_radius(j)), i, j};
       if (c.ratio() > worst.ratio()) worst = c;
     }
   }
@@ -54,7 +55,7 @@ WorstOverlap worst_pair(const World& w) {
     const double dx = g.x[p.j] + p.shift_x - g.x[p.i], dy = g.y[p.j] + p.shift_y - g.y[p.i];
     const double dz = g.z[p.j] - g.z[p.i];
     const WorstOverlap c{g.radius[p.i] + g.radius[p.j] - std::sqrt(dx * dx + dy * dy + dz * dz),
-                         std::min(g.radius[p.i], g.radius[p.j]), p.i, p.j};
+                         std::min(g.full_radius(p.i), g.full_radius(p.j)), p.i, p.j};
     if (c.ratio() > worst.ratio()) worst = c;
   }
   return worst;
@@ -73,7 +74,7 @@ WorstOverlap worst_wall(const World& w) {
   for (std::int64_t i = 0; i < g.active; ++i) {
     double delta = g.radius[i] - (g.z[i] - floor);
     if (s.box.lid) delta = std::max(delta, g.radius[i] - (*s.box.lid - g.z[i]));
-    const WorstOverlap c{delta, g.radius[i], i, -1};
+    const WorstOverlap c{delta, g.full_radius(i), i, -1};
     if (c.ratio() > worst.ratio()) worst = c;
   }
   return worst;

@@ -21,6 +21,8 @@ inline constexpr NameTable<ContactModel> kContactModelNames{
      {"spring-dashpot", ContactModel::spring_dashpot}}};
 inline constexpr NameTable<ChargeRule> kChargeRuleNames{
     {{"share", ChargeRule::share}, {"erase", ChargeRule::erase}}};
+inline constexpr NameTable<Reentry> kReentryNames{
+    {{"immediate", Reentry::immediate}, {"wait", Reentry::wait}}};
 
 template <class E>
 E from_name(const Value& v, const NameTable<E>& table) {

@@ -43,6 +43,7 @@ Frame frame_from_json(const json& doc) {
   f.phi = doc.at("profile").at("phi").get<std::vector<double>>();
   if (doc.contains("charge")) f.charge = charge_from_json(doc.at("charge"));
   if (doc.contains("removed")) f.removed = doc.at("removed").get<std::int64_t>();
+  if (doc.contains("growing")) f.growing = doc.at("growing").get<std::int64_t>();
   return f;
 }
 

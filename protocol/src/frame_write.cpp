@@ -47,6 +47,7 @@ nlohmann::json to_json(const Frame& frame) {
          {"profile", {{"phi", frame.phi}}}};
   if (frame.charge) j["charge"] = charge_json(*frame.charge);
   if (frame.removed) j["removed"] = *frame.removed;
+  if (frame.growing) j["growing"] = *frame.growing;
   return j;
 }
 

@@ -158,8 +158,11 @@ Effects parse_effects(const Value& v) {
   read_effect(o, "charging", {"rule"}, e.charging, [](const ObjectReader& p, Charging& c) {
     read(p, "rule", [&](const Value& x) { c.rule = from_name(x, kChargeRuleNames); });
   });
-  read_effect(o, "levitation_removal", {}, e.levitation_removal,
-              [](const ObjectReader&, LevitationRemoval&) {});
+  read_effect(o, "levitation_removal", {"reentry"}, e.levitation_removal,
+              [](const ObjectReader& p, LevitationRemoval& r) {
+                read(p, "reentry",
+                     [&](const Value& x) { r.reentry = from_name(x, kReentryNames); });
+              });
   return e;
 }
 

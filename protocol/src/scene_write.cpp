@@ -60,7 +60,9 @@ json effects_json(const Effects& e) {
   }
   if (e.field) j["field"] = {{"levitation_charge", e.field->levitation_charge}};
   if (e.charging) j["charging"] = {{"rule", to_name(e.charging->rule, kChargeRuleNames)}};
-  if (e.levitation_removal) j["levitation_removal"] = json::object();
+  if (e.levitation_removal) {
+    j["levitation_removal"] = {{"reentry", to_name(e.levitation_removal->reentry, kReentryNames)}};
+  }
   return j;
 }
 

@@ -136,12 +136,33 @@ std::multiset<std::pair<int, int>> touching(const GrainState& g, const NeighborL
   return pairs;
 }
 
+// Every 16th grain shrunk to a fifth of its radius, growing back to it (GrainState::grow_to).
+void shrink_some(GrainState& g) {
+  g.grow_to.assign(g.x.size(), 0.0);
+  for (int i = 0; i < g.active; i += 16) {
+    g.grow_to[i] = g.radius[i];
+    g.radius[i] *= 0.2;
+  }
+}
+
+// A quarter of the way back to the full radius of each: full grown after four rounds.
+void grow_some(GrainState& g, int round) {
+  for (int i = 0; i < g.active; ++i) {
+    if (g.grow_to.empty() || g.grow_to[i] == 0.0) continue;
+    const double shrunk = 0.2 * g.grow_to[i];
+    g.radius[i] = shrunk + (g.grow_to[i] - shrunk) * (round + 1) / 4.0;
+  }
+}
+
 // Dense random grains, each moved up to skin/2 and a 32nd of them further, in four rounds of up
-// to 0.4 d each (across cells and seams; their watches renewed or not): after each round the list
-// and the stray contacts hold every touching pair exactly once.
-void expect_strays_covered(bool periodic, double lx, double ly, int threads = 1) {
+// to 0.4 d each (across cells and seams; their watches renewed or not), and with `growing` some
+// growing back from a fifth of their size: after each round the list and the stray contacts hold
+// every touching pair exactly once.
+void expect_strays_covered(bool periodic, double lx, double ly, int threads = 1,
+                           bool growing = false) {
   const double skin = 0.3;
   GrainState g = random_grains(static_cast<int>(10 * lx * ly), lx, ly, 6.0, 11);
+  if (growing) shrink_some(g);
   NeighborList nl(lx, ly, periodic, skin, 1.2);
   ThreadTeam team(threads);
   nl.rebuild(g, team);
@@ -159,6 +180,7 @@ void expect_strays_covered(bool periodic, double lx, double ly, int threads = 1)
         g.y[i] = std::clamp(g.y[i], 0.0, ly - 1e-9);
       }
     }
+    if (growing) grow_some(g, round);
     nl.stale(g, team);  // records the strays (the moves go beyond the skin, for a harder test)
     nl.find_stray_contacts(g, team);
     stray_contacts += static_cast<std::int64_t>(nl.stray_contacts_.size());
@@ -182,6 +204,9 @@ TEST(NeighborList, StrayContactsCompleteTheWalledList) {
 }
 TEST(NeighborList, StrayContactsCompleteTheListWithThreeThreads) {
   expect_strays_covered(true, 16.0, 16.0, 3);  // 80 strays: shared out among the threads
+}
+TEST(NeighborList, GrowingGrainsAreFoundAtTheirFullSize) {
+  expect_strays_covered(true, 8.0, 8.0, 1, true);
 }
 
 // A stray contact keeps its history from step to step, and a rebuild carries it into the list.

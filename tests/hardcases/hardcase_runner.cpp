@@ -41,11 +41,18 @@ void expect_finite(const Snapshot& s, std::int64_t step) {
 // The assertions checked at every frame.
 class FrameChecks {
  public:
-  FrameChecks(const json& expect, std::int64_t grains) : expect_(expect), grains_(grains) {}
+  FrameChecks(const json& expect, const Scene& scene)
+      : expect_(expect),
+        grains_(scene.grains.count),
+        replaced_at_once_(scene.effects.levitation_removal &&
+                          scene.effects.levitation_removal->reentry == Reentry::immediate) {}
 
   void check(Simulation& sim, const Frame& f) {
     SCOPED_TRACE("frame at step " + std::to_string(f.step));
     EXPECT_EQ(f.grains + f.waiting, grains_);
+    if (replaced_at_once_) {
+      EXPECT_EQ(f.grains, grains_) << "re-entry at once keeps N in the box";
+    }
     expect_finite(sim.snapshot(), f.step);
     if (expect_.contains("max_overlap")) {
       EXPECT_LE(f.max_overlap, expect_["max_overlap"].get<double>());
@@ -80,6 +87,7 @@ class FrameChecks {
 
   const json& expect_;
   std::int64_t grains_;
+  bool replaced_at_once_;
   bool started_ = false;
   double first_ = 0.0, previous_ = 0.0;
 };
@@ -137,7 +145,7 @@ void check_geometry(const json& expect, const Scene& scene, const Snapshot& end)
 
 void run_to_end(const json& expect, const Scene& scene) {
   Simulation sim(scene);
-  FrameChecks checks(expect, scene.grains.count);
+  FrameChecks checks(expect, scene);
   Frame last;
   while (sim.step() < scene.run.steps) {
     sim.advance(std::min(scene.output.every, scene.run.steps - sim.step()));

@@ -20,7 +20,8 @@
 //                    speed after / before, from the start velocities
 //
 // Every running case also checks, at every frame: all positions and velocities finite, and
-// grains + waiting == the grain count.
+// grains + waiting == the grain count (grains == the count under levitation removal's immediate
+// re-entry).
 #pragma once
 
 #include <filesystem>

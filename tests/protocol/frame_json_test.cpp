@@ -1,5 +1,6 @@
 // Frames and summaries: nested keys as in interfaces.md, effect keys only when simulated.
 #include "grainstorm/protocol/frame_json.hpp"
+#include "grainstorm/protocol/frame_read.hpp"
 
 #include <gtest/gtest.h>
 
@@ -28,6 +29,7 @@ Frame charged_frame() {
   Frame f = plain_frame();
   f.charge = ChargeStats{-0.5, 3.25, Histogram{{-1.0, 0.0, 1.0}, {10, 20}}};
   f.removed = 4;
+  f.growing = 2;
   return f;
 }
 
@@ -35,6 +37,7 @@ TEST(FrameJson, PlainFrameHasNoChargeKeys) {
   const json j = to_json(plain_frame());
   EXPECT_FALSE(j.contains("charge"));
   EXPECT_FALSE(j.contains("removed"));
+  EXPECT_FALSE(j.contains("growing"));
   for (const char* key : {"seq", "step", "time", "grains", "waiting", "levitated", "collisions",
                           "floor_hits", "max_overlap", "kinetic_energy", "bed_height", "profile"}) {
     EXPECT_TRUE(j.contains(key)) << key;
@@ -50,6 +53,13 @@ TEST(FrameJson, ChargeIsNested) {
   EXPECT_EQ(j["charge"]["histogram"]["edges"], json::parse("[-1.0, 0.0, 1.0]"));
   EXPECT_EQ(j["charge"]["histogram"]["counts"], json::parse("[10, 20]"));
   EXPECT_EQ(j["removed"], 4);
+  EXPECT_EQ(j["growing"], 2);
+}
+
+TEST(FrameJson, ReadsBackWhatItWrites) {
+  for (const Frame& f : {plain_frame(), charged_frame()}) {
+    EXPECT_EQ(to_json(frame_from_json(to_json(f))), to_json(f));
+  }
 }
 
 TEST(FrameJson, DoublesSurviveTextBitExactly) {

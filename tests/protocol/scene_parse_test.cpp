@@ -122,6 +122,8 @@ TEST(SceneParse, EnumsAcceptOnlyTheirSpellings) {
                   R"(must be "walton-braun" or "spring-dashpot")");
   expect_rejected(with("/effects/charging/rule", "keep"), "/effects/charging/rule",
                   R"(must be "share" or "erase")");
+  expect_rejected(with("/effects/levitation_removal/reentry", "later"),
+                  "/effects/levitation_removal/reentry", R"(must be "immediate" or "wait")");
 }
 
 TEST(SceneParse, ForbiddenCombinationsAreRejected) {
@@ -181,6 +183,7 @@ TEST(SceneParse, EmptyEffectObjectsSwitchEffectsOnWithDefaultParameters) {
   EXPECT_EQ(s.effects.splash_floor->v0, 2.7);
   EXPECT_EQ(s.effects.field->levitation_charge, 50.0);
   EXPECT_EQ(s.effects.charging->rule, ChargeRule::share);
+  EXPECT_EQ(s.effects.levitation_removal->reentry, Reentry::immediate);
 }
 
 TEST(SceneParse, LayersBecomeACountScaledWithTheBoxArea) {
@@ -207,7 +210,8 @@ TEST(SceneParse, EveryOptionIsRead) {
     "grains": {"count": 99, "polydispersity": 0},
     "contact": {"model": "spring-dashpot", "restitution": 1, "stiffness": 5000},
     "effects": {"gravity": {"g": 2}, "vibrating_floor": {"amplitude": 0.1, "frequency": 3},
-                "field": {"levitation_charge": 7}, "charging": {"rule": "erase"}},
+                "field": {"levitation_charge": 7}, "charging": {"rule": "erase"},
+                "levitation_removal": {"reentry": "wait"}},
     "run": {"steps": 500, "dt": 0.001, "steps_per_contact": 30, "warmup_steps": 100, "skin": 0.2},
     "output": {"every": 50, "levitation_window": [1, 2], "histogram_bins": 8,
                "histogram_range": [-4, 4], "profile_slice": 0.5, "profile_height": 20}})"));
@@ -217,6 +221,7 @@ TEST(SceneParse, EveryOptionIsRead) {
   EXPECT_EQ(s.contact.model, ContactModel::spring_dashpot);
   EXPECT_EQ(s.effects.vibrating_floor->frequency, 3.0);
   EXPECT_EQ(s.effects.charging->rule, ChargeRule::erase);
+  EXPECT_EQ(s.effects.levitation_removal->reentry, Reentry::wait);
   EXPECT_EQ(s.run.dt, 0.001);
   EXPECT_EQ(s.run.skin, 0.2);
   EXPECT_EQ(s.output.histogram_range, (std::array<double, 2>{-4, 4}));

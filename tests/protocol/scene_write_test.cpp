@@ -40,11 +40,11 @@ TEST(SceneWrite, GeneratedScenesRoundTripWithTheirCount) {
   s.effects.vibrating_floor = VibratingFloor{0.25, 1.0 / 3.0};
   s.effects.field = Field{50.0};
   s.effects.charging = Charging{ChargeRule::erase};
-  s.effects.levitation_removal = LevitationRemoval{};
+  s.effects.levitation_removal = LevitationRemoval{Reentry::wait};
   s.run.dt = 1e-3 / 7.0;
   s.output.histogram_range = std::array<double, 2>{-3.0, 3.0};
   expect_round_trip(s);
-  EXPECT_EQ(to_json(s)["effects"]["levitation_removal"], json::object());
+  EXPECT_EQ(to_json(s)["effects"]["levitation_removal"], json({{"reentry", "wait"}}));
   EXPECT_EQ(parse_scene(to_json(s)).contact.restitution, 0.1 + 0.2);  // bit-exact doubles
 }
 

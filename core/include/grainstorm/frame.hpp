@@ -25,12 +25,14 @@ struct Frame {
   std::int64_t step = 0;
   double time = 0.0;
   std::int64_t grains = 0;   // grains in the box
-  std::int64_t waiting = 0;  // removed grains waiting for a free spot on the floor
+  std::int64_t waiting = 0;  // removed grains waiting for a free spot on the floor (reentry "wait")
   std::optional<ChargeStats> charge;
   std::int64_t levitated = 0;   // centres inside output.levitation_window
   std::int64_t collisions = 0;  // cumulative contact onsets between grains
   std::int64_t floor_hits = 0;  // cumulative floor contacts (splashes, or onsets on a wall floor)
   std::optional<std::int64_t> removed;  // cumulative levitation removals
+  // Reentry "immediate" only: fresh grains in the box still growing to their size.
+  std::optional<std::int64_t> growing;
   double max_overlap = 0.0;  // largest grain-grain or grain-wall overlap since the last frame, in d
   double kinetic_energy = 0.0;  // per grain, in m g d
   double bed_height = 0.0;      // mean centre height, in d

@@ -14,6 +14,9 @@ namespace grainstorm {
 enum class Sides { periodic, walls };
 enum class ContactModel { walton_braun, spring_dashpot };
 enum class ChargeRule { share, erase };
+// How a grain removed by levitation is replaced: at once (the box always holds N grains), or
+// once a spot on the floor is free (removed grains wait outside the box meanwhile).
+enum class Reentry { immediate, wait };
 
 struct InitialGrain {
   std::array<double, 3> pos{};
@@ -62,7 +65,9 @@ struct Field {
 struct Charging {
   ChargeRule rule = ChargeRule::share;
 };
-struct LevitationRemoval {};
+struct LevitationRemoval {
+  Reentry reentry = Reentry::immediate;
+};
 
 struct Effects {
   std::optional<Gravity> gravity;

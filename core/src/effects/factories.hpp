@@ -10,7 +10,7 @@ namespace grainstorm {
 std::unique_ptr<Effect> make_gravity(const Gravity& params);
 std::unique_ptr<Effect> make_field(const Field& params);
 std::unique_ptr<Effect> make_splash_floor(const SplashFloor& params);
-std::unique_ptr<Effect> make_levitation_removal(const Scene& scene);
+std::unique_ptr<Effect> make_levitation_removal(const Scene& scene, World& w);
 // Plane walls with the scene's contact law.
 std::unique_ptr<Effect> make_floor_wall(const Scene& scene, World& w);
 std::unique_ptr<Effect> make_vibrating_floor(const Scene& scene, World& w);

@@ -50,7 +50,7 @@ class PlaneWalls final : public Effect {
       double* history = g.wall_history[p.slot].data();
       near_[k].clear();
       for (std::int64_t i = 0; i < g.active; ++i) {
-        if (p.side * (pos[i] - nearest) - g.radius[i] < w.scene.run.skin) {
+        if (p.side * (pos[i] - nearest) - g.full_radius(i) < w.scene.run.skin) {
           near_[k].push_back(static_cast<std::uint32_t>(i));
         } else {
           history[i] = 0.0;

@@ -16,12 +16,14 @@ class SplashFloorEffect final : public Effect {
   // not depend on the split.
   void after_drift(World& w) override {
     GrainState& s = w.grains;
+    const bool growing = !s.grow_to.empty();  // a growing grain meets the floor at full size
     tallies_.assign(static_cast<std::size_t>(w.team.chunks()), {});
     w.team.parallel_chunks(s.active, [&](int part, std::int64_t begin, std::int64_t end) {
       Tally t;  // stored once: the chunks' tallies share cache lines across the threads
       for (std::int64_t i = begin; i < end; ++i) {
-        if (s.z[i] - s.radius[i] > 0.0) continue;
-        s.z[i] = s.radius[i];
+        const double r = growing ? s.full_radius(i) : s.radius[i];
+        if (s.z[i] - r > 0.0) continue;
+        s.z[i] = r;
         s.vx[i] = 0.0;
         s.vy[i] = 0.0;
         s.vz[i] = v0_;
