@@ -50,6 +50,13 @@ void print_summary(std::ostream& out, const Summary& s) {
   out << "contact " << s.contact_model << ", effects:";
   for (const std::string& e : s.effects) out << ' ' << e;
   out << '\n';
+  if (s.plateau) {
+    out << (s.plateau->reached ? "ended on its plateau" : "no plateau before the end")
+        << format(": second half - first half %+.4g +- %.2g (%+.2f %% of %.4g)\n",
+                  s.plateau->drift.mean, s.plateau->drift.std_error,
+                  s.plateau->mean != 0.0 ? 100.0 * s.plateau->drift.mean / s.plateau->mean : 0.0,
+                  s.plateau->mean);
+  }
   print_averages(out, s);
   if (s.last.charge) {
     out << "charge histogram (last frame):\n";

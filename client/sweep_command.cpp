@@ -32,6 +32,7 @@ struct SweepOptions {
   std::string layers, qstar, rules, boxes, sides;
   an::SweepGrid grid;
   std::int64_t steps = 0, warmup = -1, every = 0;
+  double until_plateau = 0.0;
   int jobs = 0;
   bool snapshots = false;
   bool series = false;
@@ -76,6 +77,10 @@ an::SweepGrid make_grid(const SweepOptions& o) {
   if (o.steps > 0) g.steps = o.steps;
   if (o.warmup >= 0) g.warmup_steps = o.warmup;
   if (o.every > 0) g.every = o.every;
+  if (o.until_plateau > 0) {
+    g.until_plateau = Plateau{};
+    g.until_plateau->tolerance = o.until_plateau;
+  }
   return g;
 }
 
@@ -120,8 +125,9 @@ void progress(std::size_t done, std::size_t total, const an::RunSpec& spec,
        << ' ' << an::sides_name(spec.at.sides) << " seed " << spec.seed << ':';
   line << std::fixed << std::setprecision(2);
   if (const Estimate* q = r.metric("mean_abs_charge")) line << " |Q| " << q->mean;
-  line << " lev " << r.metric("levitated")->mean << " (" << std::setprecision(1) << r.wall_seconds
-       << " s)";
+  line << " lev " << r.metric("levitated")->mean;
+  if (r.plateau_reached) line << (*r.plateau_reached ? " on plateau" : " NOT on plateau");
+  line << " (" << r.steps << " steps, " << std::setprecision(1) << r.wall_seconds << " s)";
   std::cerr << line.str() << '\n';
 }
 
@@ -197,7 +203,12 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--seeds", o->grid.seeds, "Runs per point (seeds first-seed, first-seed+1, ...)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--first-seed", o->grid.first_seed, "First seed of each ensemble");
-  cmd->add_option("--steps", o->steps, "Override run.steps")->check(CLI::PositiveNumber);
+  cmd->add_option("--steps", o->steps, "Override run.steps (with --until-plateau: the cap)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--until-plateau", o->until_plateau,
+                  "End each run once mean |Q| is on its plateau within this relative tolerance "
+                  "(run.until.plateau; runs.csv says which runs reached it)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--warmup", o->warmup, "Override run.warmup_steps")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--every", o->every, "Override output.every")->check(CLI::PositiveNumber);

@@ -54,7 +54,10 @@ std::vector<PointResult> aggregate(const SweepPlan& plan, const std::vector<RunR
     PointResult p;
     p.at = plan.points[pi];
     p.runs = static_cast<int>(mine.size());
-    for (const RunResult* r : mine) p.grains += static_cast<double>(r->grains);
+    for (const RunResult* r : mine) {
+      p.grains += static_cast<double>(r->grains);
+      p.runs_on_plateau += r->plateau_reached.value_or(false);
+    }
     p.grains /= static_cast<double>(mine.size());
     p.metrics = combine_metrics(mine);
     p.profiles = combine_profiles(mine);

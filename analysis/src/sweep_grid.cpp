@@ -49,6 +49,11 @@ nlohmann::json scene_doc(nlohmann::json doc, const SweepGrid& grid, const SweepP
   if (grid.steps) doc["run"]["steps"] = *grid.steps;
   if (grid.warmup_steps) doc["run"]["warmup_steps"] = *grid.warmup_steps;
   if (grid.every) doc["output"]["every"] = *grid.every;
+  if (grid.until_plateau) {
+    Scene with;
+    with.run.until_plateau = grid.until_plateau;
+    doc["run"]["until"] = protocol::to_json(with)["run"]["until"];
+  }
   doc["seed"] = seed;
   std::ostringstream name;
   name << doc.value("name", std::string("scene")) << "/L" << p.layers << "-Q" << p.levitation_charge

@@ -65,10 +65,16 @@ void precise(std::ostream& out) {
   out.precision(std::numeric_limits<double>::max_digits10);
 }
 
+// "reached", "cap" (the run went to its step cap first) or empty (no run.until.plateau).
+const char* plateau_cell(const RunResult& r) {
+  return !r.plateau_reached ? "" : *r.plateau_reached ? "reached" : "cap";
+}
+
 }  // namespace
 
 void write_runs_csv_header(std::ostream& out) {
-  out << "index,point,seed,layers,levitation_charge,rule,box,sides,grains,steps,time,wall_seconds";
+  out << "index,point,seed,layers,levitation_charge,rule,box,sides,grains,steps,time,wall_seconds,"
+         "measured_from,plateau";
   metric_header(out);
   out << '\n';
 }
@@ -77,7 +83,8 @@ void write_runs_csv_row(std::ostream& out, const RunSpec& spec, const RunResult&
   precise(out);
   out << spec.index << ',' << spec.point << ',' << spec.seed << ',';
   point_columns(out, spec.at);
-  out << ',' << r.grains << ',' << r.steps << ',' << r.time << ',' << r.wall_seconds;
+  out << ',' << r.grains << ',' << r.steps << ',' << r.time << ',' << r.wall_seconds << ','
+      << r.measured_from << ',' << plateau_cell(r);
   metric_columns(out, r.metrics);
   out << '\n';
 }
@@ -92,18 +99,20 @@ nlohmann::json run_json(const RunSpec& spec, const RunResult& r) {
           {"steps", r.steps},
           {"time", r.time},
           {"wall_seconds", r.wall_seconds},
+          {"measured_from", r.measured_from},
+          {"plateau", plateau_cell(r)},
           {"metrics", metrics_json(r.metrics)},
           {"profiles", profiles_json(r.profiles)}};
 }
 
 void write_points_csv(std::ostream& out, const std::vector<PointResult>& points) {
   precise(out);
-  out << "layers,levitation_charge,rule,box,sides,runs,grains";
+  out << "layers,levitation_charge,rule,box,sides,runs,runs_on_plateau,grains";
   metric_header(out);
   out << '\n';
   for (const PointResult& p : points) {
     point_columns(out, p.at);
-    out << ',' << p.runs << ',' << p.grains;
+    out << ',' << p.runs << ',' << p.runs_on_plateau << ',' << p.grains;
     metric_columns(out, p.metrics);
     out << '\n';
   }
@@ -114,6 +123,7 @@ nlohmann::json points_json(const std::vector<PointResult>& points) {
   for (const PointResult& p : points)
     j.push_back({{"at", point_json(p.at)},
                  {"runs", p.runs},
+                 {"runs_on_plateau", p.runs_on_plateau},
                  {"grains", p.grains},
                  {"metrics", metrics_json(p.metrics)},
                  {"profiles", profiles_json(p.profiles)}});
@@ -156,10 +166,10 @@ nlohmann::json fits_json(const std::vector<DepthFit>& fits) {
 
 void write_series_csv(std::ostream& out, const RunResult& r) {
   precise(out);
-  out << "time,mean_abs_charge,levitated,removed,bed_height,waiting\n";
+  out << "step,time,mean_abs_charge,levitated,removed,bed_height,waiting,growing\n";
   for (const SeriesSample& s : r.series)
-    out << s.time << ',' << s.mean_abs_charge << ',' << s.levitated << ',' << s.removed << ','
-        << s.bed_height << ',' << s.waiting << '\n';
+    out << s.step << ',' << s.time << ',' << s.mean_abs_charge << ',' << s.levitated << ','
+        << s.removed << ',' << s.bed_height << ',' << s.waiting << ',' << s.growing << '\n';
 }
 
 }  // namespace grainstorm::analysis

@@ -1,26 +1,32 @@
 #include "run_averages.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace grainstorm {
 
 void RunAverages::add(const Frame& f, const Frame& previous) {
   if (f.charge) {
-    mean_abs_charge_.push_back(f.charge->mean_abs);
-    mean_charge_.push_back(f.charge->mean);
+    mean_abs_charge_.add(f.step, f.charge->mean_abs);
+    mean_charge_.add(f.step, f.charge->mean);
   }
-  levitated_.push_back(static_cast<double>(f.levitated));
+  levitated_.add(f.step, static_cast<double>(f.levitated));
   const double span = f.time - previous.time;
   const double grains = static_cast<double>(f.grains + f.waiting);
   if (span > 0.0 && grains > 0.0) {
-    collision_rate_.push_back(static_cast<double>(f.collisions - previous.collisions) /
-                              (span * grains));
+    collision_rate_.add(f.step,
+                        static_cast<double>(f.collisions - previous.collisions) / (span * grains));
   }
   phi_.resize(f.phi.size());
-  for (std::size_t k = 0; k < f.phi.size(); ++k) phi_[k].push_back(f.phi[k]);
+  for (std::size_t k = 0; k < f.phi.size(); ++k) phi_[k].add(f.step, f.phi[k]);
 }
 
-Estimate RunAverages::estimate(const std::vector<double>& samples) {
+Estimate RunAverages::Series::after(std::int64_t from) const {
+  const auto first = std::upper_bound(steps.begin(), steps.end(), from) - steps.begin();
+  return estimate(std::span<const double>(values).subspan(static_cast<std::size_t>(first)));
+}
+
+Estimate RunAverages::estimate(std::span<const double> samples) {
   Estimate e;
   e.samples = static_cast<std::int64_t>(samples.size());
   if (samples.empty()) return e;
@@ -45,15 +51,15 @@ Estimate RunAverages::estimate(const std::vector<double>& samples) {
   return e;
 }
 
-void RunAverages::fill(Summary& s) const {
-  if (!mean_abs_charge_.empty() || s.last.charge) {
-    s.mean_abs_charge = estimate(mean_abs_charge_);
-    s.mean_charge = estimate(mean_charge_);
+void RunAverages::fill(Summary& s, std::int64_t from) const {
+  if (!mean_abs_charge_.values.empty() || s.last.charge) {
+    s.mean_abs_charge = mean_abs_charge_.after(from);
+    s.mean_charge = mean_charge_.after(from);
   }
-  s.levitated = estimate(levitated_);
-  s.collision_rate = estimate(collision_rate_);
+  s.levitated = levitated_.after(from);
+  s.collision_rate = collision_rate_.after(from);
   s.phi.clear();
-  for (const auto& series : phi_) s.phi.push_back(estimate(series));
+  for (const auto& series : phi_) s.phi.push_back(series.after(from));
 }
 
 }  // namespace grainstorm

@@ -2,6 +2,8 @@
 // comes from batch means (kBatches contiguous batches), not from the frame-to-frame scatter.
 #pragma once
 
+#include <cstdint>
+#include <span>
 #include <vector>
 
 #include "grainstorm/frame.hpp"
@@ -10,16 +12,26 @@ namespace grainstorm {
 
 class RunAverages {
  public:
-  // `previous` is the frame before this one (for rates); frames at or before warm-up are ignored.
+  // A frame after warm-up; `previous` is the frame before it (for rates).
   void add(const Frame& frame, const Frame& previous);
-  void fill(Summary& summary) const;
+  // The averages over the frames added after step `from`.
+  void fill(Summary& summary, std::int64_t from) const;
 
-  static Estimate estimate(const std::vector<double>& samples);
+  static Estimate estimate(std::span<const double> samples);
   static constexpr int kBatches = 10;
 
  private:
-  std::vector<double> mean_abs_charge_, mean_charge_, levitated_, collision_rate_;
-  std::vector<std::vector<double>> phi_;
+  struct Series {
+    std::vector<std::int64_t> steps;
+    std::vector<double> values;
+    void add(std::int64_t step, double value) {
+      steps.push_back(step);
+      values.push_back(value);
+    }
+    Estimate after(std::int64_t from) const;
+  };
+  Series mean_abs_charge_, mean_charge_, levitated_, collision_rate_;
+  std::vector<Series> phi_;
 };
 
 }  // namespace grainstorm

@@ -80,6 +80,10 @@ void check_run(const Scene& s, std::vector<SceneProblem>& out) {
   if (s.run.threads < 1 || s.run.threads > 256) {
     out.push_back({"/run/threads", "must be in [1, 256]"});
   }
+  if (s.run.until_plateau && s.run.until_plateau->metric == PlateauMetric::mean_abs_charge &&
+      !s.effects.charging) {
+    out.push_back({"/run/until/plateau/metric", "mean_abs_charge requires effects.charging"});
+  }
   if (s.grains.initial.empty() && s.grains.count < 1) {
     out.push_back({"/grains/count", "must be at least 1"});
   }

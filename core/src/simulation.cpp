@@ -10,6 +10,7 @@
 #include "frame_meter.hpp"
 #include "initial_state.hpp"
 #include "pair_forces.hpp"
+#include "plateau_watch.hpp"
 #include "run_averages.hpp"
 #include "stability_guard.hpp"
 #include "verlet.hpp"
@@ -109,6 +110,9 @@ Summary Simulation::run(Observer& observer) {
   const auto started = std::chrono::steady_clock::now();
   const std::int64_t first_step = step();
   RunAverages averages;
+  std::optional<PlateauWatch> watch;
+  if (s.run.until_plateau) watch.emplace(*s.run.until_plateau, s.run.warmup_steps);
+  bool on_plateau = false;
   Summary summary;
   Frame previous = measure_frame(impl_->world, -1);
   impl_->world.max_overlap = previous.max_overlap;  // measuring must not reset the window
@@ -124,8 +128,10 @@ Summary Simulation::run(Observer& observer) {
     if (!frame_due) continue;
     Frame f = frame();
     if (f.step > s.run.warmup_steps) averages.add(f, previous);
+    if (watch) on_plateau = watch->add(f);
     observer.on_frame(f);
     previous = std::move(f);
+    if (on_plateau) break;
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -139,7 +145,9 @@ Summary Simulation::run(Observer& observer) {
   summary.effects = active_effects(s);
   summary.frames = impl_->next_seq;
   summary.last = previous;
-  averages.fill(summary);
+  summary.measured_from = watch ? watch->measured_from() : s.run.warmup_steps;
+  if (watch) summary.plateau = watch->report(on_plateau);
+  averages.fill(summary, summary.measured_from);
   return summary;
 }
 

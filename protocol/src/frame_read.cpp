@@ -54,6 +54,7 @@ Summary summary_from_json(const json& doc) {
   s.wall_seconds = doc.at("wall_seconds").get<double>();
   s.particle_steps_per_second = doc.at("particle_steps_per_second").get<double>();
   s.stopped = doc.at("stopped").get<bool>();
+  s.measured_from = doc.value("measured_from", std::int64_t{0});
   s.contact_model = doc.at("contact_model").get<std::string>();
   s.effects = doc.at("effects").get<std::vector<std::string>>();
   s.frames = doc.at("frames").get<std::int64_t>();
@@ -64,6 +65,11 @@ Summary summary_from_json(const json& doc) {
   s.collision_rate = estimate_from_json(averages.at("collision_rate"));
   for (const json& e : averages.at("phi")) s.phi.push_back(estimate_from_json(e));
   s.last = frame_from_json(doc.at("last"));
+  if (doc.contains("plateau")) {
+    const json& p = doc.at("plateau");
+    s.plateau = PlateauReport{p.at("reached").get<bool>(), p.at("mean").get<double>(),
+                              estimate_from_json(p.at("drift"))};
+  }
   return s;
 }
 

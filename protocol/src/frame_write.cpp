@@ -1,5 +1,6 @@
 // Frames and summaries as JSON. Dotted names of interfaces.md (charge.mean, profile.phi) are nested
 // objects; keys of effects that were not simulated are left out, never written as null or zero.
+#include "enum_names.hpp"
 #include "grainstorm/protocol/frame_json.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 
@@ -30,6 +31,13 @@ json averages_json(const Summary& s) {
   return j;
 }
 
+json plateau_json(const PlateauReport& p, const Plateau& rule) {
+  return {{"metric", to_name(rule.metric, kPlateauMetricNames)},
+          {"reached", p.reached},
+          {"mean", p.mean},
+          {"drift", estimate_json(p.drift)}};
+}
+
 }  // namespace
 
 nlohmann::json to_json(const Frame& frame) {
@@ -52,17 +60,22 @@ nlohmann::json to_json(const Frame& frame) {
 }
 
 nlohmann::json to_json(const Summary& summary, const Scene& scene) {
-  return {{"scene", to_json(scene)},
-          {"steps", summary.steps},
-          {"time", summary.time},
-          {"wall_seconds", summary.wall_seconds},
-          {"particle_steps_per_second", summary.particle_steps_per_second},
-          {"stopped", summary.stopped},
-          {"contact_model", summary.contact_model},
-          {"effects", summary.effects},
-          {"frames", summary.frames},
-          {"averages", averages_json(summary)},
-          {"last", to_json(summary.last)}};
+  json j{{"scene", to_json(scene)},
+         {"steps", summary.steps},
+         {"time", summary.time},
+         {"wall_seconds", summary.wall_seconds},
+         {"particle_steps_per_second", summary.particle_steps_per_second},
+         {"stopped", summary.stopped},
+         {"measured_from", summary.measured_from},
+         {"contact_model", summary.contact_model},
+         {"effects", summary.effects},
+         {"frames", summary.frames},
+         {"averages", averages_json(summary)},
+         {"last", to_json(summary.last)}};
+  if (summary.plateau && scene.run.until_plateau) {
+    j["plateau"] = plateau_json(*summary.plateau, *scene.run.until_plateau);
+  }
+  return j;
 }
 
 }  // namespace grainstorm::protocol

@@ -172,9 +172,34 @@ struct RunRead {
   std::optional<Value> time;
 };
 
+Plateau parse_plateau(const Value& v) {
+  const ObjectReader o =
+      v.object({"metric", "tolerance", "sustain", "min_frames", "warmup_fraction"});
+  Plateau p;
+  read(o, "metric", [&](const Value& x) { p.metric = from_name(x, kPlateauMetricNames); });
+  read(o, "tolerance", [&](const Value& x) { p.tolerance = positive(x); });
+  read(o, "sustain", [&](const Value& x) {
+    p.sustain = x.number();
+    if (!(p.sustain >= 0 && p.sustain < 1)) x.fail("must be in [0, 1)");
+  });
+  // 5 batch means a half need 10 frames for a standard error of the drift.
+  read(o, "min_frames", [&](const Value& x) { p.min_frames = at_least(x, 10); });
+  read(o, "warmup_fraction", [&](const Value& x) {
+    p.warmup_fraction = x.number();
+    if (!(p.warmup_fraction >= 0 && p.warmup_fraction < 1)) x.fail("must be in [0, 1)");
+  });
+  return p;
+}
+
+std::optional<Plateau> parse_until(const Value& v) {
+  const ObjectReader o = v.object({"plateau"});
+  if (std::optional<Value> p = o.find("plateau")) return parse_plateau(*p);
+  return std::nullopt;
+}
+
 RunRead parse_run(const Value& v) {
-  const ObjectReader o = v.object(
-      {"steps", "time", "dt", "steps_per_contact", "accuracy", "warmup_steps", "skin", "threads"});
+  const ObjectReader o = v.object({"steps", "time", "dt", "steps_per_contact", "accuracy",
+                                   "warmup_steps", "skin", "threads", "until"});
   exclusive(o, "steps", "time");
   exclusive(o, "dt", "accuracy");
   exclusive(o, "steps_per_contact", "accuracy");
@@ -193,6 +218,7 @@ RunRead parse_run(const Value& v) {
   read(o, "warmup_steps", [&](const Value& x) { r.run.warmup_steps = at_least(x, 0); });
   read(o, "skin", [&](const Value& x) { r.run.skin = non_negative(x); });
   read(o, "threads", [&](const Value& x) { r.run.threads = static_cast<int>(at_least(x, 1)); });
+  read(o, "until", [&](const Value& x) { r.run.until_plateau = parse_until(x); });
   return r;
 }
 

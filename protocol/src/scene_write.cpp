@@ -78,6 +78,14 @@ json run_json(const Run& run) {
     j["steps_per_contact"] = run.steps_per_contact;
   }
   if (run.dt) j["dt"] = *run.dt;
+  if (const auto& p = run.until_plateau) {
+    j["until"] = {{"plateau",
+                   {{"metric", to_name(p->metric, kPlateauMetricNames)},
+                    {"tolerance", p->tolerance},
+                    {"sustain", p->sustain},
+                    {"min_frames", p->min_frames},
+                    {"warmup_fraction", p->warmup_fraction}}}};
+  }
   return j;
 }
 

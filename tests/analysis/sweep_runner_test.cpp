@@ -77,9 +77,37 @@ TEST(SweepRunner, RunsCsvHasOneColumnPerHeaderName) {
   std::getline(in, row);
   EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(row.begin(), row.end(), ','));
   EXPECT_FALSE(r.series.empty());
-  // Grains waiting to re-enter are not in the bed: its effective depth is at most the nominal one.
-  EXPECT_LE(r.metric("effective_layers")->mean, derive(plan.runs[0].scene).layers + 1e-12);
-  EXPECT_GT(r.metric("effective_layers")->mean, 0.0);
+  // Re-entering at once, the bed always holds all its grains.
+  EXPECT_EQ(r.metric("effective_layers")->mean, derive(plan.runs[0].scene).layers);
+  EXPECT_EQ(row.substr(row.find(",200,"), 6), ",200,,") << "measured from the warm-up, no plateau";
+}
+
+// With run.until.plateau every run says whether it ended on its plateau, and its metrics are over
+// the measured part the summary's are over.
+TEST(SweepRunner, RunsUntilTheirPlateauSayWhetherTheyReachedIt) {
+  const auto base = nlohmann::json::parse(R"({
+    "name": "settling", "grains": {"count": 150}, "box": {"x": 6, "y": 6},
+    "effects": {"gravity": {}, "splash_floor": {}},
+    "run": {"steps": 200000}, "output": {"every": 100}})");
+  SweepGrid g;
+  g.seeds = 2;
+  g.until_plateau = Plateau{PlateauMetric::bed_height, 0.02};
+  SweepPlan plan = expand(base, g);
+  plan.runs[1].scene.run.steps = 3000;  // too short for 20 frames of the measured half
+  const auto runs = run_sweep(plan, RunnerOptions{}, [](const RunSpec&, const RunResult&) {});
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].plateau_reached, true);
+  EXPECT_LT(runs[0].steps, 200000);
+  EXPECT_EQ(runs[0].measured_from, runs[0].steps / 2);
+  EXPECT_EQ(runs[1].plateau_reached, false);
+  EXPECT_EQ(runs[1].steps, 3000);
+  EXPECT_EQ(aggregate(plan, runs).front().runs_on_plateau, 1);
+  std::ostringstream out;
+  write_runs_csv_row(out, plan.runs[0], runs[0]);
+  write_runs_csv_row(out, plan.runs[1], runs[1]);
+  EXPECT_NE(out.str().find(',' + std::to_string(runs[0].measured_from) + ",reached,"),
+            std::string::npos);
+  EXPECT_NE(out.str().find(",1500,cap,"), std::string::npos);
 }
 
 TEST(SweepRunner, AStopRequestEndsTheSweepEarly) {

@@ -43,7 +43,7 @@ TEST(RunAverages, CorrelatedSamplesGetALargerError) {
 }
 
 TEST(RunAverages, OneSampleHasNoErrorEstimate) {
-  const Estimate e = RunAverages::estimate({3.0});
+  const Estimate e = RunAverages::estimate(std::vector<double>{3.0});
   EXPECT_EQ(e.mean, 3.0);
   EXPECT_EQ(e.std_error, 0.0);
 }

@@ -104,6 +104,23 @@ TEST(SummaryJson, HasTheContractKeys) {
   EXPECT_EQ(j["last"], to_json(charged_frame()));
 }
 
+TEST(SummaryJson, SaysWhetherTheRunEndedOnItsPlateau) {
+  Scene scene;
+  scene.run.until_plateau = Plateau{};
+  Summary s = summary(true);
+  s.measured_from = 500;
+  s.plateau = PlateauReport{true, 3.0, Estimate{0.05, 0.02, 40}};
+  const json j = to_json(s, scene);
+  EXPECT_EQ(j["measured_from"], 500);
+  EXPECT_EQ(j["plateau"], json::parse(R"({"metric": "mean_abs_charge", "reached": true,
+      "mean": 3.0, "drift": {"mean": 0.05, "stderr": 0.02, "samples": 40}})"));
+  const Summary back = summary_from_json(j);
+  EXPECT_EQ(back.measured_from, 500);
+  ASSERT_TRUE(back.plateau.has_value());
+  EXPECT_EQ(to_json(back, scene)["plateau"], j["plateau"]);
+  EXPECT_FALSE(to_json(summary(true), Scene{}).contains("plateau"));
+}
+
 TEST(SummaryJson, UnchargedRunHasNoChargeAverages) {
   const json j = to_json(summary(false), Scene{});
   EXPECT_FALSE(j["averages"].contains("mean_abs_charge"));

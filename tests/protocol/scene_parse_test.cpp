@@ -126,6 +126,25 @@ TEST(SceneParse, EnumsAcceptOnlyTheirSpellings) {
                   "/effects/levitation_removal/reentry", R"(must be "immediate" or "wait")");
 }
 
+TEST(SceneParse, UntilPlateauIsChecked) {
+  expect_rejected(with("/run/until/plateau/tolerance", 0), "/run/until/plateau/tolerance",
+                  "must be > 0");
+  expect_rejected(with("/run/until/plateau/sustain", 1), "/run/until/plateau/sustain",
+                  "must be in [0, 1)");
+  expect_rejected(with("/run/until/plateau/warmup_fraction", -0.1),
+                  "/run/until/plateau/warmup_fraction", "must be in [0, 1)");
+  expect_rejected(with("/run/until/plateau/min_frames", 9), "/run/until/plateau/min_frames",
+                  "must be >= 10");
+  expect_rejected(with("/run/until/plateau/metric", "energy"), "/run/until/plateau/metric",
+                  R"(must be one of "mean_abs_charge", "levitated", "bed_height", "kinetic_energy")");
+  expect_rejected(with("/run/until/forever", json::object()), "/run/until/forever", "unknown key");
+  // The default metric needs charge to measure.
+  expect_rejected(with("/run/until/plateau", json::object()), "/run/until/plateau/metric",
+                  "mean_abs_charge requires effects.charging");
+  EXPECT_TRUE(parse_scene(with("/run/until/plateau/metric", "bed_height")).run.until_plateau);
+  EXPECT_FALSE(parse_scene(with("/run/until", json::object())).run.until_plateau);
+}
+
 TEST(SceneParse, ForbiddenCombinationsAreRejected) {
   expect_rejected(with("/grains/layers", 8.7), "/grains/layers", "cannot be combined with count");
   json initial_and_layers =
@@ -212,7 +231,9 @@ TEST(SceneParse, EveryOptionIsRead) {
     "effects": {"gravity": {"g": 2}, "vibrating_floor": {"amplitude": 0.1, "frequency": 3},
                 "field": {"levitation_charge": 7}, "charging": {"rule": "erase"},
                 "levitation_removal": {"reentry": "wait"}},
-    "run": {"steps": 500, "dt": 0.001, "steps_per_contact": 30, "warmup_steps": 100, "skin": 0.2},
+    "run": {"steps": 500, "dt": 0.001, "steps_per_contact": 30, "warmup_steps": 100, "skin": 0.2,
+            "until": {"plateau": {"metric": "levitated", "tolerance": 0.1, "sustain": 0.5,
+                                  "min_frames": 40, "warmup_fraction": 0.25}}},
     "output": {"every": 50, "levitation_window": [1, 2], "histogram_bins": 8,
                "histogram_range": [-4, 4], "profile_slice": 0.5, "profile_height": 20}})"));
   EXPECT_EQ(s.seed, 18446744073709551615ull);
@@ -224,6 +245,12 @@ TEST(SceneParse, EveryOptionIsRead) {
   EXPECT_EQ(s.effects.levitation_removal->reentry, Reentry::wait);
   EXPECT_EQ(s.run.dt, 0.001);
   EXPECT_EQ(s.run.skin, 0.2);
+  ASSERT_TRUE(s.run.until_plateau.has_value());
+  EXPECT_EQ(s.run.until_plateau->metric, PlateauMetric::levitated);
+  EXPECT_EQ(s.run.until_plateau->tolerance, 0.1);
+  EXPECT_EQ(s.run.until_plateau->sustain, 0.5);
+  EXPECT_EQ(s.run.until_plateau->min_frames, 40);
+  EXPECT_EQ(s.run.until_plateau->warmup_fraction, 0.25);
   EXPECT_EQ(s.output.histogram_range, (std::array<double, 2>{-4, 4}));
   EXPECT_EQ(s.output.profile_height, 20.0);
 }

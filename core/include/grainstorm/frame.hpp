@@ -46,12 +46,23 @@ struct Estimate {
   std::int64_t samples = 0;
 };
 
+// With run.until.plateau: what the plateau test found over the measured frames at the end.
+struct PlateauReport {
+  bool reached = false;  // the run ended on the plateau (else at the cap, or stopped)
+  double mean = 0.0;     // of the metric over the measured frames
+  Estimate drift;        // second half's mean minus the first's (grainstorm/plateau.hpp)
+};
+
 struct Summary {
   std::int64_t steps = 0;  // steps actually taken
   double time = 0.0;
   double wall_seconds = 0.0;
   double particle_steps_per_second = 0.0;
   bool stopped = false;  // true when an observer asked the run to stop early
+  // The run averages are over the frames after this step: run.warmup_steps, or with
+  // run.until.plateau the warm-up that grew with the run.
+  std::int64_t measured_from = 0;
+  std::optional<PlateauReport> plateau;  // with run.until.plateau
   std::string contact_model;
   std::vector<std::string> effects;
   std::int64_t frames = 0;

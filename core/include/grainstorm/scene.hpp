@@ -78,8 +78,22 @@ struct Effects {
   std::optional<LevitationRemoval> levitation_removal;
 };
 
+// run.until.plateau: the run ends once `metric` is on a plateau (grainstorm/plateau.hpp's test with
+// `tolerance`) over the measured frames, at every frame over the last `sustain` of them, with at
+// least `min_frames` measured; run.steps stays the cap. The measured frames are those after
+// run.warmup_steps and after `warmup_fraction` of the steps so far, so the warm-up grows with the
+// run; the summary's averages are over the same frames.
+enum class PlateauMetric { mean_abs_charge, levitated, bed_height, kinetic_energy };
+struct Plateau {
+  PlateauMetric metric = PlateauMetric::mean_abs_charge;
+  double tolerance = 0.05;
+  double sustain = 0.2;
+  std::int64_t min_frames = 20;
+  double warmup_fraction = 0.5;
+};
+
 struct Run {
-  std::int64_t steps = 200000;  // always set after parsing (from steps or time)
+  std::int64_t steps = 200000;  // always set after parsing (from steps or time); the cap with until
   double steps_per_contact = 20.0;
   std::optional<double> dt;  // overrides steps_per_contact
   // A relative error target for the contact integration instead of a resolution: the protocol
@@ -90,6 +104,7 @@ struct Run {
   // Threads for the force loop and neighbour build. Results are deterministic for a fixed count;
   // different counts sum forces in a different order (last-bit differences).
   int threads = 1;
+  std::optional<Plateau> until_plateau;
 };
 
 struct Output {

@@ -84,7 +84,8 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   // Runs scene.run.steps steps, calling observer.on_frame every output.every steps (and at the
-  // end); stops early when observer.should_stop() returns true.
+  // end); stops early when observer.should_stop() returns true, or with run.until.plateau at the
+  // frame where the plateau is reached.
   Summary run(Observer& observer);
 
   void advance(std::int64_t steps);

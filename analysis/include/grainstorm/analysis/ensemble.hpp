@@ -13,6 +13,7 @@ namespace grainstorm::analysis {
 struct PointResult {
   SweepPoint at;
   int runs = 0;
+  int runs_on_plateau = 0;  // of those with run.until.plateau, the runs that ended on it
   double grains = 0.0;
   std::vector<Metric> metrics;  // combine() over the runs: mean and standard error
   std::vector<Profile> profiles;

@@ -1,7 +1,7 @@
 // What a sweep measures in one run: the core's Summary averages plus quantities computed from grain
 // snapshots at every frame after warm-up (where the charge sits in height, how high the bed
 // reaches, whether |Q| still drifts), each as a named estimate so outputs and ensembles stay
-// generic.
+// generic. All are over the frames the summary's averages are over (Summary::measured_from).
 #pragma once
 
 #include <cstdint>
@@ -26,12 +26,14 @@ struct Profile {
 };
 
 struct SeriesSample {
+  std::int64_t step = 0;
   double time = 0.0;
   double mean_abs_charge = 0.0;
   std::int64_t levitated = 0;
   std::int64_t removed = 0;
   double bed_height = 0.0;
   std::int64_t waiting = 0;  // removed grains that found no free spot on the floor yet
+  std::int64_t growing = 0;  // fresh grains still growing to their size
 };
 
 struct RunResult {
@@ -40,6 +42,8 @@ struct RunResult {
   std::int64_t steps = 0;
   double time = 0.0;
   double wall_seconds = 0.0;
+  std::int64_t measured_from = 0;       // the metrics are over the frames after this step
+  std::optional<bool> plateau_reached;  // with run.until.plateau
   std::vector<Metric> metrics;
   std::vector<Profile> profiles;
   std::vector<SeriesSample> series;  // every frame, warm-up included
@@ -61,14 +65,24 @@ class RunProbe : public Observer {
   RunResult result(const Summary& summary) const;
 
  private:
-  void sample_snapshot();
+  // What one frame after warm-up adds, kept per frame so that the measured part can be chosen at
+  // the end.
+  struct Sample {
+    std::int64_t step = 0;
+    double removal_rate = 0.0, floor_rate = 0.0, bed_top = 0.0;
+    double height_excess = 0.0, height_corr = 0.0;  // with charging
+    std::vector<double> abs_charge, charge, count;  // per slice, with charging
+  };
+  void sample_snapshot(Sample& s) const;
+  std::vector<const Sample*> measured(std::int64_t from) const;
+  void add_profiles(RunResult& r, const std::vector<const Sample*>& samples) const;
 
   const Simulation& sim_;
   std::int64_t warmup_;
   double slice_;
+  std::size_t slices_;
   std::vector<SeriesSample> series_;
-  std::vector<double> removal_rate_, floor_rate_, bed_top_, height_excess_, height_corr_;
-  std::vector<double> abs_charge_sum_, charge_sum_, count_;
+  std::vector<Sample> samples_;
   Frame previous_;
   bool has_previous_ = false;
 };

@@ -23,6 +23,7 @@ struct SweepGrid {
   std::optional<std::int64_t> steps;
   std::optional<std::int64_t> warmup_steps;
   std::optional<std::int64_t> every;
+  std::optional<Plateau> until_plateau;  // run.until.plateau of every run (steps: the cap)
 };
 
 // One grid point; the seeds of its ensemble share it.
