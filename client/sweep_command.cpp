@@ -29,7 +29,7 @@ namespace an = grainstorm::analysis;
 struct SweepOptions {
   std::string scene_file;
   std::string out_dir;
-  std::string layers, qstar, rules, boxes, sides;
+  std::string layers, qstar, rules, reentries, boxes, sides;
   an::SweepGrid grid;
   std::int64_t steps = 0, warmup = -1, every = 0;
   double until_plateau = 0.0;
@@ -72,6 +72,9 @@ an::SweepGrid make_grid(const SweepOptions& o) {
   if (!o.rules.empty())
     g.rules =
         parse_names(o.rules, "--rule", ChargeRule::share, ChargeRule::erase, "share", "erase");
+  if (!o.reentries.empty())
+    g.reentries = parse_names(o.reentries, "--reentry", Reentry::immediate, Reentry::wait,
+                              "immediate", "wait");
   if (!o.sides.empty())
     g.sides = parse_names(o.sides, "--sides", Sides::periodic, Sides::walls, "periodic", "walls");
   if (o.steps > 0) g.steps = o.steps;
@@ -103,8 +106,9 @@ std::ofstream open_out(const fs::path& file) {
 std::string run_stem(const an::RunSpec& spec) {
   std::ostringstream s;
   s << "run-" << std::setw(4) << std::setfill('0') << spec.index << "-L" << spec.at.layers << "-Q"
-    << spec.at.levitation_charge << '-' << an::rule_name(spec.at.rule) << "-box" << spec.at.box
-    << '-' << an::sides_name(spec.at.sides) << "-s" << spec.seed;
+    << spec.at.levitation_charge << '-' << an::rule_name(spec.at.rule) << '-'
+    << an::reentry_name(spec.at.reentry) << "-box" << spec.at.box << '-'
+    << an::sides_name(spec.at.sides) << "-s" << spec.seed;
   return s.str();
 }
 
@@ -121,8 +125,9 @@ void progress(std::size_t done, std::size_t total, const an::RunSpec& spec,
               const an::RunResult& r) {
   std::ostringstream line;
   line << '[' << done << '/' << total << "] L " << spec.at.layers << " Q* "
-       << spec.at.levitation_charge << ' ' << an::rule_name(spec.at.rule) << " box " << spec.at.box
-       << ' ' << an::sides_name(spec.at.sides) << " seed " << spec.seed << ':';
+       << spec.at.levitation_charge << ' ' << an::rule_name(spec.at.rule) << ' '
+       << an::reentry_name(spec.at.reentry) << " box " << spec.at.box << ' '
+       << an::sides_name(spec.at.sides) << " seed " << spec.seed << ':';
   line << std::fixed << std::setprecision(2);
   if (const Estimate* q = r.metric("mean_abs_charge")) line << " |Q| " << q->mean;
   line << " lev " << r.metric("levitated")->mean;
@@ -198,6 +203,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--layers", o->layers, "Bed depths: list or first:last:step, e.g. 1:20:1");
   cmd->add_option("--qstar", o->qstar, "Levitation charges Q* (effects.field.levitation_charge)");
   cmd->add_option("--rule", o->rules, "Neutralization rules: share,erase");
+  cmd->add_option("--reentry", o->reentries, "Levitation removal's re-entry: immediate,wait");
   cmd->add_option("--box", o->boxes, "Square box sizes (box.x = box.y), e.g. 8,11,13");
   cmd->add_option("--sides", o->sides, "periodic,walls");
   cmd->add_option("--seeds", o->grid.seeds, "Runs per point (seeds first-seed, first-seed+1, ...)")

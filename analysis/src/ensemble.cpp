@@ -69,8 +69,8 @@ std::vector<PointResult> aggregate(const SweepPlan& plan, const std::vector<RunR
 namespace {
 
 bool same_group(const SweepPoint& a, const SweepPoint& b) {
-  return a.levitation_charge == b.levitation_charge && a.rule == b.rule && a.box == b.box &&
-         a.sides == b.sides;
+  return a.levitation_charge == b.levitation_charge && a.rule == b.rule && a.reentry == b.reentry &&
+         a.box == b.box && a.sides == b.sides;
 }
 
 DepthFit fit_one(const std::vector<const PointResult*>& group, const std::string& metric,

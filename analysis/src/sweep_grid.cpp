@@ -12,6 +12,10 @@ const char* rule_name(ChargeRule rule) {
   return rule == ChargeRule::share ? "share" : "erase";
 }
 
+const char* reentry_name(Reentry reentry) {
+  return reentry == Reentry::immediate ? "immediate" : "wait";
+}
+
 const char* sides_name(Sides sides) {
   return sides == Sides::periodic ? "periodic" : "walls";
 }
@@ -28,6 +32,8 @@ SweepPoint base_point(const Scene& s) {
   p.layers = derive(s).layers;
   p.levitation_charge = s.effects.field ? s.effects.field->levitation_charge : 0.0;
   p.rule = s.effects.charging ? s.effects.charging->rule : ChargeRule::share;
+  p.reentry =
+      s.effects.levitation_removal ? s.effects.levitation_removal->reentry : Reentry::immediate;
   p.box = s.box.x;
   p.sides = s.box.sides;
   return p;
@@ -44,6 +50,8 @@ nlohmann::json scene_doc(nlohmann::json doc, const SweepGrid& grid, const SweepP
   if (!grid.levitation_charge.empty())
     doc["effects"]["field"]["levitation_charge"] = p.levitation_charge;
   if (!grid.rules.empty()) doc["effects"]["charging"]["rule"] = rule_name(p.rule);
+  if (!grid.reentries.empty())
+    doc["effects"]["levitation_removal"]["reentry"] = reentry_name(p.reentry);
   if (!grid.box.empty()) doc["box"]["x"] = doc["box"]["y"] = p.box;
   if (!grid.sides.empty()) doc["box"]["sides"] = sides_name(p.sides);
   if (grid.steps) doc["run"]["steps"] = *grid.steps;
@@ -57,7 +65,8 @@ nlohmann::json scene_doc(nlohmann::json doc, const SweepGrid& grid, const SweepP
   doc["seed"] = seed;
   std::ostringstream name;
   name << doc.value("name", std::string("scene")) << "/L" << p.layers << "-Q" << p.levitation_charge
-       << '-' << rule_name(p.rule) << "-box" << p.box << '-' << sides_name(p.sides) << "-s" << seed;
+       << '-' << rule_name(p.rule) << '-' << reentry_name(p.reentry) << "-box" << p.box << '-'
+       << sides_name(p.sides) << "-s" << seed;
   doc["name"] = name.str();
   return doc;
 }
@@ -71,10 +80,11 @@ SweepPlan expand(const nlohmann::json& base, const SweepGrid& grid) {
   SweepPlan plan;
   for (Sides sides : or_base(grid.sides, b.sides))
     for (double box : or_base(grid.box, b.box))
-      for (ChargeRule rule : or_base(grid.rules, b.rule))
-        for (double q : or_base(grid.levitation_charge, b.levitation_charge))
-          for (double layers : or_base(grid.layers, b.layers))
-            plan.points.push_back({layers, q, rule, box, sides});
+      for (Reentry reentry : or_base(grid.reentries, b.reentry))
+        for (ChargeRule rule : or_base(grid.rules, b.rule))
+          for (double q : or_base(grid.levitation_charge, b.levitation_charge))
+            for (double layers : or_base(grid.layers, b.layers))
+              plan.points.push_back({layers, q, rule, reentry, box, sides});
   for (std::size_t pi = 0; pi < plan.points.size(); ++pi) {
     for (int k = 0; k < grid.seeds; ++k) {
       RunSpec run;

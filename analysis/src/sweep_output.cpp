@@ -8,8 +8,8 @@ namespace grainstorm::analysis {
 namespace {
 
 void point_columns(std::ostream& out, const SweepPoint& p) {
-  out << p.layers << ',' << p.levitation_charge << ',' << rule_name(p.rule) << ',' << p.box << ','
-      << sides_name(p.sides);
+  out << p.layers << ',' << p.levitation_charge << ',' << rule_name(p.rule) << ','
+      << reentry_name(p.reentry) << ',' << p.box << ',' << sides_name(p.sides);
 }
 
 // Empty cells for metrics a run does not have (charge metrics without charging).
@@ -37,6 +37,7 @@ nlohmann::json point_json(const SweepPoint& p) {
   return {{"layers", p.layers},
           {"levitation_charge", p.levitation_charge},
           {"rule", rule_name(p.rule)},
+          {"reentry", reentry_name(p.reentry)},
           {"box", p.box},
           {"sides", sides_name(p.sides)}};
 }
@@ -73,7 +74,8 @@ const char* plateau_cell(const RunResult& r) {
 }  // namespace
 
 void write_runs_csv_header(std::ostream& out) {
-  out << "index,point,seed,layers,levitation_charge,rule,box,sides,grains,steps,time,wall_seconds,"
+  out << "index,point,seed,layers,levitation_charge,rule,reentry,box,sides,grains,steps,time,wall_"
+         "seconds,"
          "measured_from,plateau";
   metric_header(out);
   out << '\n';
@@ -107,7 +109,7 @@ nlohmann::json run_json(const RunSpec& spec, const RunResult& r) {
 
 void write_points_csv(std::ostream& out, const std::vector<PointResult>& points) {
   precise(out);
-  out << "layers,levitation_charge,rule,box,sides,runs,runs_on_plateau,grains";
+  out << "layers,levitation_charge,rule,reentry,box,sides,runs,runs_on_plateau,grains";
   metric_header(out);
   out << '\n';
   for (const PointResult& p : points) {

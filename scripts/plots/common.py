@@ -31,7 +31,7 @@ def metric(point, name):
 
 
 def group_key(at):
-    return (at["levitation_charge"], at["rule"], at["box"], at["sides"])
+    return (at["levitation_charge"], at["rule"], at.get("reentry", "immediate"), at["box"], at["sides"])
 
 
 def by_group(pts):
@@ -44,6 +44,33 @@ def by_group(pts):
     return groups
 
 
+def on_plateau(p, tolerance=0.05):
+    """C1 for one point: every run ended on its plateau, or the halves of its measured part differ
+    by less than 3 sigma or the tolerance."""
+    if p.get("runs_on_plateau", 0) == p["runs"]:
+        return True
+    d, ds = metric(p, "plateau_drift")
+    q, _ = metric(p, "mean_abs_charge")
+    return abs(d) < max(3 * ds, tolerance * abs(q))
+
+
+def usable(pts):
+    """The points C3-C6 are judged on (on their plateau), and those left out."""
+    kept = [p for p in pts if on_plateau(p)]
+    return kept, [p for p in pts if not on_plateau(p)]
+
+
+def peak_of(pts, name):
+    """The maximum of a metric over L; interior: not at either end, and both ends lie more than
+    3 sigma (combined) below it."""
+    layers = np.array([p["at"]["layers"] for p in pts])
+    m, s = np.array([metric(p, name) for p in pts]).T
+    k = int(np.nanargmax(m))
+    interior = 0 < k < len(m) - 1 and all(m[k] - m[j] > 3 * np.hypot(s[k], s[j]) for j in (0, -1))
+    return {"layers": layers[k], "mean": m[k], "stderr": s[k], "interior": bool(interior),
+            "all_layers": layers, "k": k}
+
+
 def series(pts, name):
     layers = np.array([p["at"]["layers"] for p in pts])
     mean, se = np.array([metric(p, name) for p in pts]).T
@@ -54,7 +81,7 @@ def find_fit(all_fits, key, name, fit_eps=True, shift=0.0):
     for f in all_fits:
         g = f["group"]
         if (
-            (g["levitation_charge"], g["rule"], g["box"], g["sides"]) == key
+            group_key(g) == key
             and f["metric"] == name
             and f["fit_eps"] == fit_eps
             and f["shift"] == shift

@@ -42,15 +42,17 @@ TEST(SweepGrid, EveryAxisAndSeedIsExpanded) {
   g.layers = {2, 4};
   g.levitation_charge = {10, 100};
   g.rules = {ChargeRule::share, ChargeRule::erase};
+  g.reentries = {Reentry::immediate, Reentry::wait};
   g.box = {8, 11};
   g.sides = {Sides::periodic, Sides::walls};
   g.seeds = 3;
   g.first_seed = 5;
   g.steps = 500;
   g.warmup_steps = 50;
+  g.until_plateau = Plateau{};
   const SweepPlan plan = expand(kBase, g);
-  EXPECT_EQ(plan.points.size(), 32u);
-  ASSERT_EQ(plan.runs.size(), 96u);
+  EXPECT_EQ(plan.points.size(), 64u);
+  ASSERT_EQ(plan.runs.size(), 192u);
   for (const RunSpec& r : plan.runs) {
     const Scene& s = r.scene;
     EXPECT_EQ(plan.points[static_cast<std::size_t>(r.point)], r.at);
@@ -58,6 +60,8 @@ TEST(SweepGrid, EveryAxisAndSeedIsExpanded) {
                                            (62 * r.at.box * r.at.box / 64));
     EXPECT_EQ(s.effects.field->levitation_charge, r.at.levitation_charge);
     EXPECT_EQ(s.effects.charging->rule, r.at.rule);
+    EXPECT_EQ(s.effects.levitation_removal->reentry, r.at.reentry);
+    EXPECT_TRUE(s.run.until_plateau.has_value());
     EXPECT_EQ(s.box.x, r.at.box);
     EXPECT_EQ(s.box.y, r.at.box);
     EXPECT_EQ(s.box.sides, r.at.sides);

@@ -16,6 +16,7 @@ struct SweepGrid {
   std::vector<double> layers;             // grains.layers (count scales with the box area)
   std::vector<double> levitation_charge;  // effects.field.levitation_charge, Q*
   std::vector<ChargeRule> rules;          // effects.charging.rule
+  std::vector<Reentry> reentries;         // effects.levitation_removal.reentry
   std::vector<double> box;                // square boxes: box.x = box.y
   std::vector<Sides> sides;
   int seeds = 1;
@@ -31,6 +32,7 @@ struct SweepPoint {
   double layers = 0.0;
   double levitation_charge = 0.0;  // 0: the scene has no field
   ChargeRule rule = ChargeRule::share;
+  Reentry reentry = Reentry::immediate;  // also for scenes without levitation removal
   double box = 8.0;
   Sides sides = Sides::periodic;
   bool operator==(const SweepPoint&) const = default;
@@ -57,6 +59,7 @@ SweepPlan expand(const nlohmann::json& base, const SweepGrid& grid);
 std::vector<double> parse_number_list(const std::string& text);
 
 const char* rule_name(ChargeRule rule);
+const char* reentry_name(Reentry reentry);
 const char* sides_name(Sides sides);
 
 }  // namespace grainstorm::analysis
