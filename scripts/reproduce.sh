@@ -8,8 +8,8 @@
 #            --bin PATH (an existing grainstorm binary: skip the build),
 #            --figures-only (redraw from the sweeps already in --out)
 #
-# Every run of the depth sweeps ends on its plateau of mean |Q| (run.until.plateau, 5 %) or at the
-# step cap, and says which in runs.csv. The reference field Q*_ref, at which the paper's beds, the
+# Every run of the depth sweeps ends on its plateau of mean |Q| (run.until.plateau within 3 %, held
+# while the run doubled) or at the step cap, and says which in runs.csv. The reference field Q*_ref, at which the paper's beds, the
 # long runs, the box and wall comparisons and the erase and wait comparisons are run, is chosen from
 # the depth sweep: the Q* whose mean |Q| peaks closest to the paper's 9 layers.
 set -euo pipefail
@@ -36,14 +36,14 @@ done
 
 # The paper's beds: 288, 540 and 828 grains in 8 x 8 (layers = N / 62).
 paper_layers=4.645,8.71,13.355
-tolerance=0.05
+tolerance=0.03
 if [ "$full" = 1 ]; then
-  seeds=3; cap=1000000; long_steps=3000000
+  seeds=3; cap=2000000; long_steps=3000000
   layers=1:20:1
   qstars=10,50,100,150,200,300,500,1000,10000
   compare_layers=1,2,3,4,6,8,10,12,14,17,20
 else
-  seeds=2; cap=500000; long_steps=1000000
+  seeds=2; cap=600000; long_steps=1000000
   layers=1,2,3,4,6,8,10,12,14,17,20
   qstars=10,50,150,300,1000
   compare_layers=2,4,8,12,17

@@ -19,7 +19,7 @@ bool PlateauWatch::add(const Frame& frame) {
   }
   if (passing_since_ < 0) passing_since_ = frame.step;
   return static_cast<double>(frame.step - passing_since_) >=
-         rule_.sustain * static_cast<double>(frame.step - measured_from_);
+         rule_.sustain * static_cast<double>(frame.step);
 }
 
 HalvesDrift PlateauWatch::drift() const {

@@ -18,7 +18,7 @@ class PlateauWatch {
       : rule_(rule), warmup_steps_(warmup_steps) {}
 
   // Every frame of the run, in order; true once the test has passed at every frame over the last
-  // `sustain` of the measured part.
+  // `sustain` of the run's steps.
   bool add(const Frame& frame);
   // The end of the warm-up at the last frame: the measured part is the frames after it.
   std::int64_t measured_from() const { return measured_from_; }

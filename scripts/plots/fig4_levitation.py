@@ -12,14 +12,14 @@ from common import by_group, eq3, find_fit, fits, plt, points, save, series
 
 def main():
     sweep, out = sys.argv[1], sys.argv[2]
-    groups = by_group(points(sweep))
+    groups = {k: v for k, v in by_group(points(sweep)).items() if k[1:3] == ("share", "immediate")}
     all_fits = fits(sweep)
     fig, ax = plt.subplots(figsize=(7, 5))
     colors = plt.cm.viridis(np.linspace(0, 0.9, len(groups)))
     for color, (key, pts) in zip(colors, sorted(groups.items())):
         layers, mean, se = series(pts, "levitated")
         ax.errorbar(layers, mean, se, fmt="o", ms=4, color=color, capsize=2,
-                    label=f"Q*={key[0]:g} {key[1]}")
+                    label=f"Q*={key[0]:g}")
         fit = find_fit(all_fits, key, "levitated", shift=3.0)
         if fit and fit["converged"]:
             grid = np.linspace(layers.min(), layers.max(), 300)

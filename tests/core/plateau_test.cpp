@@ -89,14 +89,14 @@ double relative_drift(double x) {
 }
 
 TEST(PlateauWatch, ARiseEndsWhereTheSecondHalfOfTheMeasuredPartIsFlat) {
-  Plateau rule;  // tolerance 5 %, sustain 0.2, warm-up half the run
+  Plateau rule;  // tolerance 5 %, held while the run doubles, warm-up half the run
   const double tau = 20.0;
   const std::int64_t k = plateau_frame(rule, tau, 10000);
   ASSERT_GT(k, 0);
   double lo = 1.0, hi = 20.0;  // the drift falls below 5 % at x*
   while (hi - lo > 1e-6) (relative_drift(0.5 * (lo + hi)) > 0.05 ? lo : hi) = 0.5 * (lo + hi);
-  // Passing from k1 = x* tau on, it must hold over a fifth of the measured half: k - k1 >= k / 10.
-  const double expected = hi * tau / 0.9;
+  // Passing from k1 = x* tau on, it must hold while the run doubles: k = 2 k1.
+  const double expected = 2.0 * hi * tau;
   EXPECT_NEAR(static_cast<double>(k), expected, 0.05 * expected);
   EXPECT_GT(plateau_frame(rule, 2.0 * tau, 10000), 3 * k / 2) << "a slower rise takes longer";
 }
@@ -108,16 +108,15 @@ TEST(PlateauWatch, ARampNeverReachesItsPlateau) {
   EXPECT_GT(watch.report(false).drift.mean, 0.0);
 }
 
-TEST(PlateauWatch, TheTestMustHoldOverTheLastSustainOfTheMeasuredPart) {
+TEST(PlateauWatch, TheTestMustHoldOverTheLastSustainOfTheRun) {
   Plateau at_once;
   at_once.sustain = 0.0;
   Plateau sustained;
-  sustained.sustain = 0.5;
+  sustained.sustain = 0.25;
   const std::int64_t first = plateau_frame(at_once, 20.0, 10000);
   const std::int64_t later = plateau_frame(sustained, 20.0, 10000);
   ASSERT_GT(first, 0);
-  // Passing from frame `first` on, with half the run measured: the passes cover half of the
-  // measured part once (k - first) >= 0.5 (k - k/2).
+  // Passing from frame `first` on: the passes cover a quarter of the run once k - first >= k / 4.
   EXPECT_GE(later, 4 * first / 3 - 1);
   EXPECT_LE(later, 4 * first / 3 + 1);
 }

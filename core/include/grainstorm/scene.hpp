@@ -79,15 +79,16 @@ struct Effects {
 };
 
 // run.until.plateau: the run ends once `metric` is on a plateau (grainstorm/plateau.hpp's test with
-// `tolerance`) over the measured frames, at every frame over the last `sustain` of them, with at
-// least `min_frames` measured; run.steps stays the cap. The measured frames are those after
-// run.warmup_steps and after `warmup_fraction` of the steps so far, so the warm-up grows with the
-// run; the summary's averages are over the same frames.
+// `tolerance`) over the measured frames, with at least `min_frames` measured, and has been at every
+// frame over the last `sustain` of the steps so far (0.5: while the run doubled, so a slow creep
+// shows); run.steps stays the cap. The measured frames are those after run.warmup_steps and after
+// `warmup_fraction` of the steps so far, so the warm-up grows with the run; the summary's averages
+// are over the same frames.
 enum class PlateauMetric { mean_abs_charge, levitated, bed_height, kinetic_energy };
 struct Plateau {
   PlateauMetric metric = PlateauMetric::mean_abs_charge;
   double tolerance = 0.05;
-  double sustain = 0.2;
+  double sustain = 0.5;
   std::int64_t min_frames = 20;
   double warmup_fraction = 0.5;
 };
