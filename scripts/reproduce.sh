@@ -38,17 +38,18 @@ done
 paper_layers=4.645,8.71,13.355
 tolerance=0.03
 if [ "$full" = 1 ]; then
-  seeds=3; cap=2000000; long_steps=3000000
+  seeds=3; cap=2000000; compare_cap=2000000; long_steps=3000000
   layers=1:20:1
   qstars=10,50,100,150,200,300,500,1000,10000
   compare_layers=1,2,3,4,6,8,10,12,14,17,20
 else
-  seeds=2; cap=600000; long_steps=1000000
+  seeds=2; cap=600000; compare_cap=300000; long_steps=1000000
   layers=1,2,3,4,6,8,10,12,14,17,20
   qstars=10,50,150,300,1000
   compare_layers=2,4,8,12,17
 fi
 plateau=(--until-plateau "$tolerance" --steps "$cap" --warmup 20000)
+compare=(--until-plateau "$tolerance" --steps "$compare_cap" --warmup 20000)
 
 start=$(date +%s)
 plots=scripts/plots
@@ -97,13 +98,13 @@ if [ "$sweeps" = 1 ]; then
     --warmup 20000 --every 5000 --series
   # What the model's choices do: the erase rule, and re-entry that waits for a free floor spot.
   sweep erase --layers "$compare_layers" --qstar "$qref" --rule erase --seeds "$seeds" \
-    "${plateau[@]}"
+    "${compare[@]}"
   sweep wait --layers "$compare_layers" --qstar 50,"$qref" --reentry wait --seeds "$seeds" \
-    "${plateau[@]}"
+    "${compare[@]}"
   # C7 and C8 at the paper's depths.
-  sweep boxes --layers "$paper_layers" --qstar "$qref" --box 8,11,13 --seeds "$seeds" "${plateau[@]}"
+  sweep boxes --layers "$paper_layers" --qstar "$qref" --box 8,11,13 --seeds "$seeds" "${compare[@]}"
   sweep walls --layers "$paper_layers" --qstar "$qref" --sides periodic,walls --seeds "$seeds" \
-    "${plateau[@]}"
+    "${compare[@]}"
 fi
 
 echo "== figures and claims"
