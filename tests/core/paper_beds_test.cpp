@@ -1,4 +1,5 @@
-// Acceptance 10: the paper's three beds run to completion and report their throughput.
+// The paper's three beds run to completion and report their throughput; grains leave by
+// levitation and re-enter at once, so every frame has all N grains in the box.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,7 +21,11 @@ TEST_P(PaperBed, RunsToCompletion) {
   EXPECT_EQ(s.steps, scene.run.steps);
   EXPECT_EQ(static_cast<std::int64_t>(rec.frames.size()), scene.run.steps / scene.output.every);
   EXPECT_GT(s.particle_steps_per_second, 0.0);
-  EXPECT_EQ(s.last.grains + s.last.waiting, scene.grains.count);
+  for (const Frame& f : rec.frames) {
+    ASSERT_EQ(f.grains, scene.grains.count) << "at step " << f.step;
+    ASSERT_EQ(f.waiting, 0);
+  }
+  EXPECT_GT(s.last.removed.value_or(0), 0) << "grains left and re-entered";
   ASSERT_TRUE(s.mean_abs_charge.has_value());
   EXPECT_TRUE(std::isfinite(s.mean_abs_charge->mean));
   EXPECT_GT(s.mean_abs_charge->samples, 100);
