@@ -33,36 +33,52 @@ void EntryGrowth::grow(World& w) {
   });
 }
 
+// The grains are reordered, so every growing grain's near grains are found again: in one pass
+// over the grains, each tested only against the growing grains within reach in height (most
+// growing grains are near the floor, most grains are not).
 void EntryGrowth::refresh(World& w) {
   if (growing_.empty()) return;
   const GrainState& g = w.grains;
   growing_.clear();
+  double widest = 0.0;
   for (std::int64_t i = 0; i < g.active; ++i) {
     if (g.grow_to[i] == 0.0) continue;
-    Growing k{i, {}};
-    find_near(w, k);
-    growing_.push_back(std::move(k));
+    growing_.push_back({i, {}});
+    widest = std::max(widest, g.grow_to[i]);
   }
+  const double reach = widest + 0.5 * w.derived.max_diameter + 2.0 * w.scene.run.skin;
+  by_height_.clear();
+  for (std::size_t k = 0; k < growing_.size(); ++k)
+    by_height_.push_back({g.z[growing_[k].slot], k});
+  std::sort(by_height_.begin(), by_height_.end());
+  for (std::int64_t j = 0; j < g.active; ++j) {
+    auto it = std::lower_bound(by_height_.begin(), by_height_.end(),
+                               std::pair{g.z[j] - reach, std::size_t{0}});
+    for (; it != by_height_.end() && it->first < g.z[j] + reach; ++it) {
+      Growing& k = growing_[it->second];
+      if (j != k.slot && can_reach(w, k.slot, j)) k.near.push_back(j);
+    }
+  }
+}
+
+void EntryGrowth::find_near(const World& w, Growing& k) const {
+  k.near.clear();
+  for (std::int64_t j = 0; j < w.grains.active; ++j)
+    if (j != k.slot && can_reach(w, k.slot, j)) k.near.push_back(j);
 }
 
 // No grain moves more than the skin between rebuilds (neighbor_list.hpp), so one that is further
 // than both full radii and twice the skin cannot reach the growing grain before the next one.
-void EntryGrowth::find_near(const World& w, Growing& k) const {
+bool EntryGrowth::can_reach(const World& w, std::int64_t i, std::int64_t j) {
   const GrainState& g = w.grains;
-  const std::int64_t i = k.slot;
-  const bool periodic = w.scene.box.sides == Sides::periodic;
-  k.near.clear();
-  for (std::int64_t j = 0; j < g.active; ++j) {
-    if (j == i) continue;
-    double dx = g.x[j] - g.x[i], dy = g.y[j] - g.y[i];
-    const double dz = g.z[j] - g.z[i];
-    if (periodic) {
-      dx -= w.scene.box.x * std::nearbyint(dx / w.scene.box.x);
-      dy -= w.scene.box.y * std::nearbyint(dy / w.scene.box.y);
-    }
-    const double reach = g.full_radius(i) + g.full_radius(j) + 2.0 * w.scene.run.skin;
-    if (dx * dx + dy * dy + dz * dz < reach * reach) k.near.push_back(j);
+  double dx = g.x[j] - g.x[i], dy = g.y[j] - g.y[i];
+  const double dz = g.z[j] - g.z[i];
+  if (w.scene.box.sides == Sides::periodic) {
+    dx -= w.scene.box.x * std::nearbyint(dx / w.scene.box.x);
+    dy -= w.scene.box.y * std::nearbyint(dy / w.scene.box.y);
   }
+  const double reach = g.full_radius(i) + g.full_radius(j) + 2.0 * w.scene.run.skin;
+  return dx * dx + dy * dy + dz * dz < reach * reach;
 }
 
 double EntryGrowth::deepest_overlap(const World& w, const Growing& k) const {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "world.hpp"
@@ -34,11 +35,13 @@ class EntryGrowth {
     std::vector<std::int64_t> near;  // every grain it can touch until the next rebuild
   };
   void find_near(const World& w, Growing& k) const;
+  static bool can_reach(const World& w, std::int64_t i, std::int64_t j);
   double deepest_overlap(const World& w, const Growing& k) const;
 
   double speed_;
   double max_overlap_;
   std::vector<Growing> growing_;
+  std::vector<std::pair<double, std::size_t>> by_height_;  // z and index into growing_
 };
 
 }  // namespace grainstorm
