@@ -221,6 +221,24 @@ def model_choices(qmap, wait, erase):
     return rows
 
 
+def mechanism(qmap, qref):
+    """A table of what sets |Q| at Q*_ref, depth by depth: charging (collisions), the sinks
+    (removal, floor), the packing, and the grains still growing."""
+    groups = dict(model_groups(qmap))
+    key = next(k for k in groups if k[0] == qref)
+    head = ("| L | mean \\|Q\\| | collisions / grain / t | removals / grain / t | floor hits / grain / t "
+            "| densest φ | bed top (d) | growing |")
+    lines = [head, "|" + "---|" * 8]
+    for p in groups[key]:
+        cells = [f"{p['at']['layers']:g}"]
+        for name, digits in (("mean_abs_charge", 3), ("collision_rate", 3), ("removal_rate", 2),
+                             ("floor_rate", 3), ("phi_max", 2), ("bed_top", 3), ("growing", 2)):
+            m, s = metric(p, name)
+            cells.append(f"{m:.{digits}g}" + (f" ± {s:.1g}" if name == "mean_abs_charge" else ""))
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
 NAMES = [("mean_abs_charge", False), ("levitated", True), ("phi_max", False), ("bed_top", False)]
 
 
@@ -251,6 +269,7 @@ def main():
     for name, (ok, rows) in results.items():
         lines += ["", f"### {name}: {verdict(ok)}", ""] + [f"- {r}" for r in rows]
     lines += ["", "### Other readings of the model", ""] + [f"- {r}" for r in choices]
+    lines += ["", f"### What sets |Q| at Q*_ref = {qref:g}", ""] + mechanism(sub("qmap"), qref)
     with open(os.path.join(out, "claims.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(os.path.join(out, "claims.json"), "w") as f:
