@@ -29,9 +29,10 @@ namespace an = grainstorm::analysis;
 struct SweepOptions {
   std::string scene_file;
   std::string out_dir;
-  std::string layers, qstar, rules, boxes, sides;
+  std::string layers, qstar, rules, reentries, boxes, sides;
   an::SweepGrid grid;
   std::int64_t steps = 0, warmup = -1, every = 0;
+  double until_plateau = 0.0;
   int jobs = 0;
   bool snapshots = false;
   bool series = false;
@@ -71,11 +72,18 @@ an::SweepGrid make_grid(const SweepOptions& o) {
   if (!o.rules.empty())
     g.rules =
         parse_names(o.rules, "--rule", ChargeRule::share, ChargeRule::erase, "share", "erase");
+  if (!o.reentries.empty())
+    g.reentries = parse_names(o.reentries, "--reentry", Reentry::immediate, Reentry::wait,
+                              "immediate", "wait");
   if (!o.sides.empty())
     g.sides = parse_names(o.sides, "--sides", Sides::periodic, Sides::walls, "periodic", "walls");
   if (o.steps > 0) g.steps = o.steps;
   if (o.warmup >= 0) g.warmup_steps = o.warmup;
   if (o.every > 0) g.every = o.every;
+  if (o.until_plateau > 0) {
+    g.until_plateau = Plateau{};
+    g.until_plateau->tolerance = o.until_plateau;
+  }
   return g;
 }
 
@@ -98,8 +106,9 @@ std::ofstream open_out(const fs::path& file) {
 std::string run_stem(const an::RunSpec& spec) {
   std::ostringstream s;
   s << "run-" << std::setw(4) << std::setfill('0') << spec.index << "-L" << spec.at.layers << "-Q"
-    << spec.at.levitation_charge << '-' << an::rule_name(spec.at.rule) << "-box" << spec.at.box
-    << '-' << an::sides_name(spec.at.sides) << "-s" << spec.seed;
+    << spec.at.levitation_charge << '-' << an::rule_name(spec.at.rule) << '-'
+    << an::reentry_name(spec.at.reentry) << "-box" << spec.at.box << '-'
+    << an::sides_name(spec.at.sides) << "-s" << spec.seed;
   return s.str();
 }
 
@@ -116,12 +125,14 @@ void progress(std::size_t done, std::size_t total, const an::RunSpec& spec,
               const an::RunResult& r) {
   std::ostringstream line;
   line << '[' << done << '/' << total << "] L " << spec.at.layers << " Q* "
-       << spec.at.levitation_charge << ' ' << an::rule_name(spec.at.rule) << " box " << spec.at.box
-       << ' ' << an::sides_name(spec.at.sides) << " seed " << spec.seed << ':';
+       << spec.at.levitation_charge << ' ' << an::rule_name(spec.at.rule) << ' '
+       << an::reentry_name(spec.at.reentry) << " box " << spec.at.box << ' '
+       << an::sides_name(spec.at.sides) << " seed " << spec.seed << ':';
   line << std::fixed << std::setprecision(2);
   if (const Estimate* q = r.metric("mean_abs_charge")) line << " |Q| " << q->mean;
-  line << " lev " << r.metric("levitated")->mean << " (" << std::setprecision(1) << r.wall_seconds
-       << " s)";
+  line << " lev " << r.metric("levitated")->mean;
+  if (r.plateau_reached) line << (*r.plateau_reached ? " on plateau" : " NOT on plateau");
+  line << " (" << r.steps << " steps, " << std::setprecision(1) << r.wall_seconds << " s)";
   std::cerr << line.str() << '\n';
 }
 
@@ -192,12 +203,18 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--layers", o->layers, "Bed depths: list or first:last:step, e.g. 1:20:1");
   cmd->add_option("--qstar", o->qstar, "Levitation charges Q* (effects.field.levitation_charge)");
   cmd->add_option("--rule", o->rules, "Neutralization rules: share,erase");
+  cmd->add_option("--reentry", o->reentries, "Levitation removal's re-entry: immediate,wait");
   cmd->add_option("--box", o->boxes, "Square box sizes (box.x = box.y), e.g. 8,11,13");
   cmd->add_option("--sides", o->sides, "periodic,walls");
   cmd->add_option("--seeds", o->grid.seeds, "Runs per point (seeds first-seed, first-seed+1, ...)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--first-seed", o->grid.first_seed, "First seed of each ensemble");
-  cmd->add_option("--steps", o->steps, "Override run.steps")->check(CLI::PositiveNumber);
+  cmd->add_option("--steps", o->steps, "Override run.steps (with --until-plateau: the cap)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--until-plateau", o->until_plateau,
+                  "End each run once mean |Q| is on its plateau within this relative tolerance "
+                  "(run.until.plateau; runs.csv says which runs reached it)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--warmup", o->warmup, "Override run.warmup_steps")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--every", o->every, "Override output.every")->check(CLI::PositiveNumber);

@@ -54,7 +54,10 @@ std::vector<PointResult> aggregate(const SweepPlan& plan, const std::vector<RunR
     PointResult p;
     p.at = plan.points[pi];
     p.runs = static_cast<int>(mine.size());
-    for (const RunResult* r : mine) p.grains += static_cast<double>(r->grains);
+    for (const RunResult* r : mine) {
+      p.grains += static_cast<double>(r->grains);
+      p.runs_on_plateau += r->plateau_reached.value_or(false);
+    }
     p.grains /= static_cast<double>(mine.size());
     p.metrics = combine_metrics(mine);
     p.profiles = combine_profiles(mine);
@@ -66,8 +69,8 @@ std::vector<PointResult> aggregate(const SweepPlan& plan, const std::vector<RunR
 namespace {
 
 bool same_group(const SweepPoint& a, const SweepPoint& b) {
-  return a.levitation_charge == b.levitation_charge && a.rule == b.rule && a.box == b.box &&
-         a.sides == b.sides;
+  return a.levitation_charge == b.levitation_charge && a.rule == b.rule && a.reentry == b.reentry &&
+         a.box == b.box && a.sides == b.sides;
 }
 
 DepthFit fit_one(const std::vector<const PointResult*>& group, const std::string& metric,

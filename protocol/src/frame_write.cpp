@@ -1,5 +1,6 @@
 // Frames and summaries as JSON. Dotted names of interfaces.md (charge.mean, profile.phi) are nested
 // objects; keys of effects that were not simulated are left out, never written as null or zero.
+#include "enum_names.hpp"
 #include "grainstorm/protocol/frame_json.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 
@@ -28,6 +29,13 @@ json averages_json(const Summary& s) {
   if (s.mean_abs_charge) j["mean_abs_charge"] = estimate_json(*s.mean_abs_charge);
   if (s.mean_charge) j["mean_charge"] = estimate_json(*s.mean_charge);
   return j;
+}
+
+json plateau_json(const PlateauReport& p, const Plateau& rule) {
+  return {{"metric", to_name(rule.metric, kPlateauMetricNames)},
+          {"reached", p.reached},
+          {"mean", p.mean},
+          {"drift", estimate_json(p.drift)}};
 }
 
 // The longest number nlohmann writes, with its separator: -1.2345678901234567e-308, or an int64.
@@ -62,21 +70,27 @@ nlohmann::json to_json(const Frame& frame) {
          {"profile", {{"phi", frame.phi}}}};
   if (frame.charge) j["charge"] = charge_json(*frame.charge);
   if (frame.removed) j["removed"] = *frame.removed;
+  if (frame.growing) j["growing"] = *frame.growing;
   return j;
 }
 
 nlohmann::json to_json(const Summary& summary, const Scene& scene) {
-  return {{"scene", to_json(scene)},
-          {"steps", summary.steps},
-          {"time", summary.time},
-          {"wall_seconds", summary.wall_seconds},
-          {"particle_steps_per_second", summary.particle_steps_per_second},
-          {"stopped", summary.stopped},
-          {"contact_model", summary.contact_model},
-          {"effects", summary.effects},
-          {"frames", summary.frames},
-          {"averages", averages_json(summary)},
-          {"last", to_json(summary.last)}};
+  json j{{"scene", to_json(scene)},
+         {"steps", summary.steps},
+         {"time", summary.time},
+         {"wall_seconds", summary.wall_seconds},
+         {"particle_steps_per_second", summary.particle_steps_per_second},
+         {"stopped", summary.stopped},
+         {"measured_from", summary.measured_from},
+         {"contact_model", summary.contact_model},
+         {"effects", summary.effects},
+         {"frames", summary.frames},
+         {"averages", averages_json(summary)},
+         {"last", to_json(summary.last)}};
+  if (summary.plateau && scene.run.until_plateau) {
+    j["plateau"] = plateau_json(*summary.plateau, *scene.run.until_plateau);
+  }
+  return j;
 }
 
 }  // namespace grainstorm::protocol

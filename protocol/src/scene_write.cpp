@@ -60,7 +60,9 @@ json effects_json(const Effects& e) {
   }
   if (e.field) j["field"] = {{"levitation_charge", e.field->levitation_charge}};
   if (e.charging) j["charging"] = {{"rule", to_name(e.charging->rule, kChargeRuleNames)}};
-  if (e.levitation_removal) j["levitation_removal"] = json::object();
+  if (e.levitation_removal) {
+    j["levitation_removal"] = {{"reentry", to_name(e.levitation_removal->reentry, kReentryNames)}};
+  }
   return j;
 }
 
@@ -76,6 +78,14 @@ json run_json(const Run& run) {
     j["steps_per_contact"] = run.steps_per_contact;
   }
   if (run.dt) j["dt"] = *run.dt;
+  if (const auto& p = run.until_plateau) {
+    j["until"] = {{"plateau",
+                   {{"metric", to_name(p->metric, kPlateauMetricNames)},
+                    {"tolerance", p->tolerance},
+                    {"sustain", p->sustain},
+                    {"min_frames", p->min_frames},
+                    {"warmup_fraction", p->warmup_fraction}}}};
+  }
   return j;
 }
 

@@ -1,5 +1,6 @@
 // Frames and summaries: nested keys as in interfaces.md, effect keys only when simulated.
 #include "grainstorm/protocol/frame_json.hpp"
+#include "grainstorm/protocol/frame_read.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,6 +31,7 @@ Frame charged_frame() {
   Frame f = plain_frame();
   f.charge = ChargeStats{-0.5, 3.25, Histogram{{-1.0, 0.0, 1.0}, {10, 20}}};
   f.removed = 4;
+  f.growing = 2;
   return f;
 }
 
@@ -37,6 +39,7 @@ TEST(FrameJson, PlainFrameHasNoChargeKeys) {
   const json j = to_json(plain_frame());
   EXPECT_FALSE(j.contains("charge"));
   EXPECT_FALSE(j.contains("removed"));
+  EXPECT_FALSE(j.contains("growing"));
   for (const char* key : {"seq", "step", "time", "grains", "waiting", "levitated", "collisions",
                           "floor_hits", "max_overlap", "kinetic_energy", "bed_height", "profile"}) {
     EXPECT_TRUE(j.contains(key)) << key;
@@ -52,6 +55,13 @@ TEST(FrameJson, ChargeIsNested) {
   EXPECT_EQ(j["charge"]["histogram"]["edges"], json::parse("[-1.0, 0.0, 1.0]"));
   EXPECT_EQ(j["charge"]["histogram"]["counts"], json::parse("[10, 20]"));
   EXPECT_EQ(j["removed"], 4);
+  EXPECT_EQ(j["growing"], 2);
+}
+
+TEST(FrameJson, ReadsBackWhatItWrites) {
+  for (const Frame& f : {plain_frame(), charged_frame()}) {
+    EXPECT_EQ(to_json(frame_from_json(to_json(f))), to_json(f));
+  }
 }
 
 TEST(FrameJson, DoublesSurviveTextBitExactly) {
@@ -94,6 +104,23 @@ TEST(SummaryJson, HasTheContractKeys) {
   EXPECT_EQ(j["averages"]["phi"][0]["mean"], 0.6);
   EXPECT_TRUE(j["averages"].contains("collision_rate"));
   EXPECT_EQ(j["last"], to_json(charged_frame()));
+}
+
+TEST(SummaryJson, SaysWhetherTheRunEndedOnItsPlateau) {
+  Scene scene;
+  scene.run.until_plateau = Plateau{};
+  Summary s = summary(true);
+  s.measured_from = 500;
+  s.plateau = PlateauReport{true, 3.0, Estimate{0.05, 0.02, 40}};
+  const json j = to_json(s, scene);
+  EXPECT_EQ(j["measured_from"], 500);
+  EXPECT_EQ(j["plateau"], json::parse(R"({"metric": "mean_abs_charge", "reached": true,
+      "mean": 3.0, "drift": {"mean": 0.05, "stderr": 0.02, "samples": 40}})"));
+  const Summary back = summary_from_json(j);
+  EXPECT_EQ(back.measured_from, 500);
+  ASSERT_TRUE(back.plateau.has_value());
+  EXPECT_EQ(to_json(back, scene)["plateau"], j["plateau"]);
+  EXPECT_FALSE(to_json(summary(true), Scene{}).contains("plateau"));
 }
 
 TEST(SummaryJson, UnchargedRunHasNoChargeAverages) {

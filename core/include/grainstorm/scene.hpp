@@ -14,6 +14,9 @@ namespace grainstorm {
 enum class Sides { periodic, walls };
 enum class ContactModel { walton_braun, spring_dashpot };
 enum class ChargeRule { share, erase };
+// How a grain removed by levitation is replaced: at once (the box always holds N grains), or
+// once a spot on the floor is free (removed grains wait outside the box meanwhile).
+enum class Reentry { immediate, wait };
 
 struct InitialGrain {
   std::array<double, 3> pos{};
@@ -62,7 +65,9 @@ struct Field {
 struct Charging {
   ChargeRule rule = ChargeRule::share;
 };
-struct LevitationRemoval {};
+struct LevitationRemoval {
+  Reentry reentry = Reentry::immediate;
+};
 
 struct Effects {
   std::optional<Gravity> gravity;
@@ -73,8 +78,23 @@ struct Effects {
   std::optional<LevitationRemoval> levitation_removal;
 };
 
+// run.until.plateau: the run ends once `metric` is on a plateau (grainstorm/plateau.hpp's test with
+// `tolerance`) over the measured frames, with at least `min_frames` measured, and has been at every
+// frame over the last `sustain` of the steps so far (0.5: while the run doubled, so a slow creep
+// shows); run.steps stays the cap. The measured frames are those after run.warmup_steps and after
+// `warmup_fraction` of the steps so far, so the warm-up grows with the run; the summary's averages
+// are over the same frames.
+enum class PlateauMetric { mean_abs_charge, levitated, bed_height, kinetic_energy };
+struct Plateau {
+  PlateauMetric metric = PlateauMetric::mean_abs_charge;
+  double tolerance = 0.05;
+  double sustain = 0.5;
+  std::int64_t min_frames = 20;
+  double warmup_fraction = 0.5;
+};
+
 struct Run {
-  std::int64_t steps = 200000;  // always set after parsing (from steps or time)
+  std::int64_t steps = 200000;  // always set after parsing (from steps or time); the cap with until
   double steps_per_contact = 20.0;
   std::optional<double> dt;  // overrides steps_per_contact
   // A relative error target for the contact integration instead of a resolution: the protocol
@@ -85,6 +105,7 @@ struct Run {
   // Threads for the force loop and neighbour build. Results are deterministic for a fixed count;
   // different counts sum forces in a different order (last-bit differences).
   int threads = 1;
+  std::optional<Plateau> until_plateau;
 };
 
 struct Output {
