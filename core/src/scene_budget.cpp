@@ -20,7 +20,8 @@ double grid_columns(const Scene& s, const Derived& d) {
   return std::max(1.0, std::floor(s.box.x / cutoff)) * std::max(1.0, std::floor(s.box.y / cutoff));
 }
 
-// Frames after warm-up, at most: each adds its profile and four scalars to the run averages.
+// Frames after warm-up, at most: each adds its profile and four scalars to the run averages, each
+// value with its step, and a value with its step to a plateau watch.
 double averaged_frames(const Scene& s) {
   const double after_warmup =
       static_cast<double>(std::max<std::int64_t>(0, s.run.steps - s.run.warmup_steps));
@@ -60,11 +61,11 @@ void check_output_budget(const Scene& s, std::vector<SceneProblem>& out) {
     return;
   }
   if (s.run.skin > kMaxSkin) out.push_back({"/run/skin", "must be <= " + fmt(kMaxSkin)});
-  const double samples = averaged_frames(s) * (slices + 4.0);
+  const double samples = averaged_frames(s) * (2.0 * (slices + 4.0) + 2.0);
   if (samples > kMaxAveragedSamples) {
     out.push_back({"/output/every", "the run averages would keep " + count(samples) +
-                                        " values (frames after warm-up x (profile slices + "
-                                        "4)); at most " +
+                                        " values (frames after warm-up x (2 x (profile slices + "
+                                        "4) + 2)); at most " +
                                         count(kMaxAveragedSamples)});
   }
 }

@@ -45,7 +45,8 @@ TEST(SceneBudget, ProfileSlicesAreBoundedWhicheverKeyMakesThem) {
 TEST(SceneBudget, TheBoxAndItsNeighbourGridAreBounded) {
   Scene s = small();
   s.box.x = s.box.y = 1e5;  // 5e9 grid columns: std::bad_alloc once the run started
-  EXPECT_NE(only_problem_at(s, "/box/x").find("columns of neighbour cells 1.3 d wide"), std::string::npos);
+  EXPECT_NE(only_problem_at(s, "/box/x").find("columns of neighbour cells 1.3 d wide"),
+            std::string::npos);
   s.box.x = 1e300;  // the starting lattice of such a box is not even computed
   s.box.lid = 5.0;
   EXPECT_EQ(only_problem_at(s, "/box/x"), "must be <= 1e+06");
@@ -67,8 +68,9 @@ TEST(SceneBudget, TheBoxAndItsNeighbourGridAreBounded) {
 TEST(SceneBudget, TheRunAveragesKeepABoundedNumberOfValues) {
   Scene s = small();
   s.run.steps = 100000000;
-  s.output.every = 1;  // 1e8 frames of 34 values each
-  EXPECT_NE(only_problem_at(s, "/output/every").find("3400000068 values"), std::string::npos);
+  s.output.every =
+      1;  // 1e8 frames of 70 values each: 34 with their steps, and 2 for a plateau watch
+  EXPECT_NE(only_problem_at(s, "/output/every").find("7000000140 values"), std::string::npos);
   s.run.warmup_steps = s.run.steps - 1000000;  // only frames after the warm-up are kept
   EXPECT_TRUE(check(s).empty());
   s.run.warmup_steps = 0;

@@ -155,7 +155,8 @@ inline constexpr double kMaxBoxSide = 1.0e6;        // box.x, box.y, in d
 inline constexpr double kMaxGridColumns = 1 << 20;  // lateral cells of the neighbour grid (8 MiB)
 inline constexpr double kMaxSkin = 2.0;             // run.skin, in d: neighbours grow as its cube
 inline constexpr double kMaxProfileSlices = 100000;
-// Frames after warm-up x (profile slices + 4): what the run averages keep (1 GiB of doubles).
+// Frames after warm-up x (2 x (profile slices + 4) + 2): the values and steps the run averages and
+// a plateau watch keep (1 GiB at 8 bytes each).
 inline constexpr double kMaxAveragedSamples = 1 << 27;
 
 // Slices of the solids-fraction profile, ceil(profile_height / profile_slice); a double, so that
