@@ -123,43 +123,32 @@ class PairKernel final : public PairForces {
 
   double elastic_energy(const World& w) const override {
     const GrainState& g = w.grains;
-    const NeighborList& nl = w.neighbors;
     double energy = 0.0;
-    for (std::int64_t i = 0; i < g.active; ++i) {
-      for (std::int64_t k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
-        const std::int64_t j = nl.neighbor_[k];
-        const double dx = g.x[j] + nl.image_dx_[nl.image_[k]] - g.x[i];
-        const double dy = g.y[j] + nl.image_dy_[nl.image_[k]] - g.y[i];
-        const double dz = g.z[j] - g.z[i];
-        const double delta = g.radius[i] + g.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-        if (delta > 0.0) energy += law_.energy(delta, nl.history_[k]);
-      }
-    }
-    for (const NeighborList::StrayContact& c : nl.stray_contacts_) {
-      const double dx = g.x[c.j] + c.shift_x - g.x[c.i], dy = g.y[c.j] + c.shift_y - g.y[c.i];
-      const double dz = g.z[c.j] - g.z[c.i];
-      const double delta = g.radius[c.i] + g.radius[c.j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-      if (delta > 0.0) energy += law_.energy(delta, c.history);
-    }
+    w.neighbors.for_each_pair(
+        g, [&](std::int64_t i, std::int64_t j, double dx, double dy, double dz, double history) {
+          const double delta = g.radius[i] + g.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
+          if (delta > 0.0) energy += law_.energy(delta, history);
+        });
     return energy;
   }
 
  private:
-  // The pairs owned by slots [begin, end). Every array is read through a local pointer and the
-  // range is held by value: read through the vectors and the sink, they may, for all the compiler
-  // knows, change with any store, and were reloaded pair by pair (one core running the chunks
-  // with a ThreadSink took 24 % longer than with the DirectSink).
+  // The pairs owned by slots [begin, end), visited by hand rather than by
+  // NeighborList::for_each_pair: each owner's force is summed in registers, and every array is
+  // read through a local pointer and the range held by value. Read through the vectors and the
+  // sink, they may, for all the compiler knows, change with any store, and were reloaded pair by
+  // pair (BM_PairLoop in bench/micro, on two threads, shows what that costs).
   template <class Sink>
   void loop(World& w, std::int64_t begin, std::int64_t end, Sink& sink) const {
-    NeighborList& nl = w.neighbors;
+    PairList& list = w.neighbors.list();
     const Grains g(w.grains);
     const double *x = g.x, *y = g.y, *z = g.z;
     double *fx = w.grains.fx.data(), *fy = w.grains.fy.data(), *fz = w.grains.fz.data();
-    const std::int64_t* start = nl.start_.data();
-    const std::uint32_t* neighbor = nl.neighbor_.data();
-    const std::uint8_t* image = nl.image_.data();
-    double* history = nl.history_.data();
-    const double *image_dx = nl.image_dx_, *image_dy = nl.image_dy_;
+    const std::int64_t* start = list.first.data();
+    const std::uint32_t* neighbor = list.partner.data();
+    const std::uint8_t* image = list.image.data();
+    double* history = list.history.data();
+    const double *image_dx = list.shifts.dx, *image_dy = list.shifts.dy;
     const typename Sink::Owned owned = sink.owned();
     Tally tally{sink.max_overlap};
     for (std::int64_t i = begin; i < end; ++i) {
@@ -194,14 +183,13 @@ class PairKernel final : public PairForces {
   void stray_loop(World& w, DirectSink& sink) const {
     const Grains g(w.grains);
     Tally tally{sink.max_overlap};
-    for (NeighborList::StrayContact& c : w.neighbors.stray_contacts_) {
-      const double dx = g.x[c.j] + c.shift_x - g.x[c.i], dy = g.y[c.j] + c.shift_y - g.y[c.i];
-      const double dz = g.z[c.j] - g.z[c.i];
+    w.neighbors.for_each_stray_contact(w.grains, [&](std::int64_t i, std::int64_t j, double dx,
+                                                     double dy, double dz, double& history) {
       Push p;
-      if (!push(g, c.i, c.j, dx, dy, dz, c.history, tally, sink, p)) continue;
-      sink.add(c.i, -p.fx, -p.fy, -p.fz);
-      sink.add(c.j, p.fx, p.fy, p.fz);
-    }
+      if (!push(g, i, j, dx, dy, dz, history, tally, sink, p)) return;
+      sink.add(i, -p.fx, -p.fy, -p.fz);
+      sink.add(j, p.fx, p.fy, p.fz);
+    });
     sink.max_overlap = tally.max_overlap;
     sink.collisions += tally.collisions;
   }

@@ -37,27 +37,13 @@ struct WorstOverlap {
 // Grain pairs, over the current neighbour list and stray contacts (only on the failure path).
 WorstOverlap worst_pair(const World& w) {
   const GrainState& g = w.grains;
-  const NeighborList& nl = w.neighbors;
   WorstOverlap worst;
-  for (std::int64_t i = 0; i < g.active && i + 1 < static_cast<std::int64_t>(nl.start_.size());
-       ++i) {
-    for (std::int64_t k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
-      const std::int64_t j = nl.neighbor_[k];
-      const double dx = g.x[j] + nl.image_dx_[nl.image_[k]] - g.x[i];
-      const double dy = g.y[j] + nl.image_dy_[nl.image_[k]] - g.y[i];
-      const double dz = g.z[j] - g.z[i];
-      const WorstOverlap c{g.radius[i] + g.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz),
-                           std::min(g.full_radius(i), g.full_radius(j)), i, j};
-      if (c.ratio() > worst.ratio()) worst = c;
-    }
-  }
-  for (const NeighborList::StrayContact& p : nl.stray_contacts_) {
-    const double dx = g.x[p.j] + p.shift_x - g.x[p.i], dy = g.y[p.j] + p.shift_y - g.y[p.i];
-    const double dz = g.z[p.j] - g.z[p.i];
-    const WorstOverlap c{g.radius[p.i] + g.radius[p.j] - std::sqrt(dx * dx + dy * dy + dz * dz),
-                         std::min(g.full_radius(p.i), g.full_radius(p.j)), p.i, p.j};
-    if (c.ratio() > worst.ratio()) worst = c;
-  }
+  w.neighbors.for_each_pair(
+      g, [&](std::int64_t i, std::int64_t j, double dx, double dy, double dz, double) {
+        const WorstOverlap c{g.radius[i] + g.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz),
+                             std::min(g.full_radius(i), g.full_radius(j)), i, j};
+        if (c.ratio() > worst.ratio()) worst = c;
+      });
   return worst;
 }
 

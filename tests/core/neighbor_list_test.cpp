@@ -50,13 +50,11 @@ void expect_complete(bool periodic, double lx, double ly, int threads = 1) {
   NeighborList nl(lx, ly, periodic, skin, 1.2);
   ThreadTeam team(threads);
   nl.rebuild(g, team);
+  ASSERT_TRUE(nl.stray_contacts().empty());
   std::multiset<std::pair<int, int>> listed;
-  for (int i = 0; i < g.active; ++i) {
-    for (auto k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
-      const int j = static_cast<int>(nl.neighbor_[k]);  // across a seam j may precede i
-      listed.insert({std::min(i, j), std::max(i, j)});
-    }
-  }
+  nl.for_each_pair(g, [&](std::int64_t i, std::int64_t j, double, double, double, double) {
+    listed.insert({int(std::min(i, j)), int(std::max(i, j))});  // across a seam j may precede i
+  });
   const auto expected = brute_force(g, lx, ly, periodic, skin);
   EXPECT_EQ(listed.size(), expected.size());
   const std::set<std::pair<int, int>> unique(listed.begin(), listed.end());
@@ -119,20 +117,15 @@ TEST(NeighborList, StaleWhenMoreThanA32ndHaveStrayedOrOneBeyondTheSkin) {
   EXPECT_TRUE(nl.stale(g, team)) << "not the grains of the last build";
 }
 
-// The touching pairs: those of the list that touch, and the stray contacts.
+// The touching pairs: those of the list and the stray contacts that touch.
 std::multiset<std::pair<int, int>> touching(const GrainState& g, const NeighborList& nl) {
   std::multiset<std::pair<int, int>> pairs;
-  for (int i = 0; i < g.active; ++i) {
-    for (auto k = nl.start_[i]; k < nl.start_[i + 1]; ++k) {
-      const int j = static_cast<int>(nl.neighbor_[k]);
-      const double dx = g.x[j] + nl.image_dx_[nl.image_[k]] - g.x[i];
-      const double dy = g.y[j] + nl.image_dy_[nl.image_[k]] - g.y[i];
-      const double dz = g.z[j] - g.z[i], reach = g.radius[i] + g.radius[j];
-      if (dx * dx + dy * dy + dz * dz < reach * reach)
-        pairs.insert({std::min(i, j), std::max(i, j)});
+  nl.for_each_pair(g, [&](std::int64_t i, std::int64_t j, double dx, double dy, double dz, double) {
+    const double reach = g.radius[i] + g.radius[j];
+    if (dx * dx + dy * dy + dz * dz < reach * reach) {
+      pairs.insert({int(std::min(i, j)), int(std::max(i, j))});
     }
-  }
-  for (const auto& c : nl.stray_contacts_) pairs.insert({int(c.i), int(c.j)});
+  });
   return pairs;
 }
 
@@ -183,8 +176,11 @@ void expect_strays_covered(bool periodic, double lx, double ly, int threads = 1,
     if (growing) grow_some(g, round);
     nl.stale(g, team);  // records the strays (the moves go beyond the skin, for a harder test)
     nl.find_stray_contacts(g, team);
-    stray_contacts += static_cast<std::int64_t>(nl.stray_contacts_.size());
+    stray_contacts += static_cast<std::int64_t>(nl.stray_contacts().size());
     const auto found = touching(g, nl);
+    for (const StrayContact& c : nl.stray_contacts()) {
+      EXPECT_TRUE(found.contains({int(c.i), int(c.j)})) << "a stray contact that touches";
+    }
     const auto expected = brute_force(g, lx, ly, periodic, 0.0);
     EXPECT_EQ(found.size(), expected.size()) << "each pair once, round " << round;
     const std::set<std::pair<int, int>> unique(found.begin(), found.end());
@@ -224,16 +220,16 @@ TEST(NeighborList, StrayContactsKeepTheirHistory) {
   g.x[grain(1)] = 1.95;  // grain 1 strays into contact with grain 0
   nl.stale(g, team);
   nl.find_stray_contacts(g, team);
-  ASSERT_EQ(nl.stray_contacts_.size(), 1u);
-  nl.stray_contacts_[0].history = 0.05;  // as the pair loop records the overlap
+  ASSERT_EQ(nl.stray_contacts().size(), 1u);
+  nl.stray_contacts()[0].history = 0.05;  // as the pair loop records the overlap
   nl.stale(g, team);
   nl.find_stray_contacts(g, team);
-  ASSERT_EQ(nl.stray_contacts_.size(), 1u);
-  EXPECT_EQ(nl.stray_contacts_[0].history, 0.05);
+  ASSERT_EQ(nl.stray_contacts().size(), 1u);
+  EXPECT_EQ(nl.stray_contacts()[0].history, 0.05);
   nl.rebuild(g, team);
-  EXPECT_TRUE(nl.stray_contacts_.empty());
+  EXPECT_TRUE(nl.stray_contacts().empty());
   ASSERT_EQ(nl.pairs(), 1);
-  EXPECT_EQ(nl.history_[0], 0.05);
+  EXPECT_EQ(nl.list().history[0], 0.05);
 }
 
 TEST(NeighborList, WrapsPositionsIntoTheBox) {

@@ -45,7 +45,7 @@ void EntryGrowth::refresh(World& w) {
   }
 }
 
-// No grain moves more than the skin between rebuilds (neighbor_list.hpp), so one that is further
+// No grain moves more than the skin between rebuilds (StraySearch::stale), so one that is further
 // than both full radii and twice the skin cannot reach the growing grain before the next one.
 void EntryGrowth::find_near(const World& w, Growing& k) const {
   const GrainState& g = w.grains;
