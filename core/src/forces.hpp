@@ -11,8 +11,7 @@ namespace grainstorm {
 
 // Brings the neighbour list up to date (telling the effects of a rebuild, since some keep
 // per-slot state), then adds the pair forces and the effects' own.
-inline void compute_forces(World& w, const PairForces& pairs,
-                           std::vector<ComposedEffect>& effects) {
+inline void compute_forces(World& w, PairForces& pairs, std::vector<ComposedEffect>& effects) {
   if (w.neighbors.update(w.grains, w.team, w.rebuild_needed)) {
     w.rebuild_needed = false;
     for (auto& e : effects) e.effect->after_rebuild(w);
