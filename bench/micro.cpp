@@ -7,7 +7,7 @@
 
 #include <numbers>
 
-#include "effect.hpp"
+#include "effect_registry.hpp"
 #include "forces.hpp"
 #include "initial_state.hpp"
 #include "pair_forces.hpp"

@@ -1,11 +1,9 @@
 // An effect is one physical ingredient of a scene (gravity, a floor, the field, ...). The scene
-// composes only those it names (effect_registry.cpp); each acts through per-step hooks, one
+// composes only those it names (effect_registry.hpp); each acts through per-step hooks, one
 // virtual call per effect per step, never per grain or pair.
 #pragma once
 
 #include <memory>
-#include <string>
-#include <vector>
 
 #include "world.hpp"
 
@@ -25,18 +23,8 @@ class Effect {
   // next step (simulation.cpp), so the velocities are not to be read here, and a grain whose
   // velocity is set here must have its force cleared, or the kick will still be added to it.
   virtual void end_step(World&) {}
-  // Energy stored by this effect (gravitational, or elastic in wall contacts).
+  // Energy stored by this effect; its row in the effect table says which kind (EffectStyle).
   virtual double potential_energy(const World&) const { return 0.0; }
 };
-
-struct ComposedEffect {
-  std::string name;
-  std::unique_ptr<Effect> effect;
-};
-
-// Builds, in acting order, exactly the effects (and walls) the scene names.
-std::vector<ComposedEffect> compose_effects(const Scene& scene, World& world);
-// Whether some composed effect needs per-grain contact counts from the pair loop.
-bool needs_contact_counts(const Scene& scene);
 
 }  // namespace grainstorm

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "effect.hpp"
+#include "effect_registry.hpp"
 #include "pair_forces.hpp"
 #include "world.hpp"
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "contact_law.hpp"
+#include "effect_registry.hpp"
 #include "grainstorm/scene.hpp"
 #include "initial_state.hpp"
 #include "timestep_limit.hpp"
@@ -38,16 +39,7 @@ std::string num(double v) {
 }
 
 void check_prerequisites(const Scene& s, std::vector<SceneProblem>& out) {
-  const Effects& e = s.effects;
-  if (e.field && !e.charging) {
-    out.push_back({"/effects/field", "requires effects.charging (the field acts on grain charge)"});
-  }
-  if (e.levitation_removal && (!e.field || !e.charging)) {
-    out.push_back({"/effects/levitation_removal", "requires effects.field and effects.charging"});
-  }
-  if (e.splash_floor && e.vibrating_floor) {
-    out.push_back({"/effects/vibrating_floor", "cannot be combined with effects.splash_floor"});
-  }
+  check_effects(s, out);  // each effect's row in the effect table says what it needs
   if (!s.contact.clamp && s.contact.model != ContactModel::spring_dashpot) {
     out.push_back(
         {"/contact/clamp", "false is only for the spring-dashpot (Walton-Braun never pulls)"});

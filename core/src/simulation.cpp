@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "effect.hpp"
+#include "effect_registry.hpp"
 #include "forces.hpp"
 #include "frame_meter.hpp"
 #include "initial_state.hpp"
@@ -202,9 +202,7 @@ Energy Simulation::energy() const {
     e.kinetic += 0.5 * g.mass[i] * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i]);
   }
   e.elastic = impl_->pairs->elastic_energy(w);
-  for (const auto& c : impl_->effects) {
-    (c.name == "gravity" ? e.gravitational : e.elastic) += c.effect->potential_energy(w);
-  }
+  add_stored_energy(impl_->effects, w, e);
   return e;
 }
 

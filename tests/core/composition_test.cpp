@@ -1,7 +1,9 @@
 // A scene composes exactly the effects it names; prerequisites are checked at validation.
 #include <gtest/gtest.h>
 
-#include "effect.hpp"
+#include <set>
+
+#include "effect_registry.hpp"
 #include "test_scenes.hpp"
 
 namespace grainstorm {
@@ -92,6 +94,23 @@ TEST(Composition, PrerequisitesAreValidationErrors) {
   EXPECT_EQ(problems[0].path, "/contact/clamp");
   s.contact.model = ContactModel::spring_dashpot;
   EXPECT_TRUE(check(s).empty());
+}
+
+// A row's prerequisites and exclusions name rows of the table: a misspelt name would never be
+// present, and its rule would fail every scene or none.
+TEST(Composition, EveryPrerequisiteIsARow) {
+  std::set<std::string> names;
+  for (const EffectStyle& style : effect_styles()) names.insert(style.name);
+  for (const EffectStyle& style : effect_styles()) {
+    for (const char* need : style.needs) {
+      if (need) {
+        EXPECT_TRUE(names.contains(need)) << style.name << " needs " << need;
+      }
+    }
+    if (style.excludes) {
+      EXPECT_TRUE(names.contains(style.excludes)) << style.name << " excludes " << style.excludes;
+    }
+  }
 }
 
 TEST(Composition, BoxTooSmallForTheMinimumImage) {

@@ -1,4 +1,4 @@
-#include "effects/factories.hpp"
+#include "effect.hpp"
 
 namespace grainstorm {
 
@@ -24,8 +24,8 @@ class FieldEffect final : public Effect {
 };
 }  // namespace
 
-std::unique_ptr<Effect> make_field(const Field& params) {
-  return std::make_unique<FieldEffect>(params);
+std::unique_ptr<Effect> make_field(const Scene& scene, World&) {
+  return std::make_unique<FieldEffect>(*scene.effects.field);
 }
 
 }  // namespace grainstorm

@@ -1,4 +1,4 @@
-#include "effects/factories.hpp"
+#include "effect.hpp"
 
 namespace grainstorm {
 
@@ -26,8 +26,8 @@ class GravityEffect final : public Effect {
 };
 }  // namespace
 
-std::unique_ptr<Effect> make_gravity(const Gravity& params) {
-  return std::make_unique<GravityEffect>(params);
+std::unique_ptr<Effect> make_gravity(const Scene& scene, World&) {
+  return std::make_unique<GravityEffect>(*scene.effects.gravity);
 }
 
 }  // namespace grainstorm

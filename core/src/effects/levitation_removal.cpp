@@ -3,8 +3,8 @@
 #include <vector>
 
 #include "charge_rule.hpp"
+#include "effect.hpp"
 #include "effects/entry_growth.hpp"
-#include "effects/factories.hpp"
 
 namespace grainstorm {
 

@@ -1,7 +1,7 @@
 #include <vector>
 
 #include "charge_rule.hpp"
-#include "effects/factories.hpp"
+#include "effect.hpp"
 
 namespace grainstorm {
 
@@ -51,8 +51,8 @@ class SplashFloorEffect final : public Effect {
 };
 }  // namespace
 
-std::unique_ptr<Effect> make_splash_floor(const SplashFloor& params) {
-  return std::make_unique<SplashFloorEffect>(params);
+std::unique_ptr<Effect> make_splash_floor(const Scene& scene, World&) {
+  return std::make_unique<SplashFloorEffect>(*scene.effects.splash_floor);
 }
 
 }  // namespace grainstorm

@@ -1,6 +1,5 @@
 #include <numbers>
 
-#include "effects/factories.hpp"
 #include "effects/plane_wall.hpp"
 
 namespace grainstorm {
