@@ -1,14 +1,15 @@
 // Google Benchmark micro-benchmarks of the core's three hot pieces, on a fluidized paper-like bed
 // (spring-dashpot, vibrating floor, 828 grains or the size given by the benchmark argument):
-// the pair loop, a neighbour-list rebuild, and one whole step. items/s = particle-steps/s.
-// BM_PairLoop's second argument is the thread count, so its scaling shows without a full run.
-// BM_TeamPass times the thread team itself on the drift's pass.
+// the pair loop, a neighbour-list rebuild, and steps as Simulation runs them between frames.
+// items/s = particle-steps/s. BM_PairLoop's second argument is the thread count, so its scaling
+// shows without a full run. BM_TeamPass times the thread team itself on the drift's pass.
 #include <benchmark/benchmark.h>
 
 #include <numbers>
 
 #include "effect_registry.hpp"
 #include "forces.hpp"
+#include "grainstorm/simulation.hpp"
 #include "initial_state.hpp"
 #include "pair_forces.hpp"
 #include "verlet.hpp"
@@ -32,35 +33,32 @@ Scene bed(std::int64_t n, int threads = 1) {
   return s;
 }
 
-// A world advanced far enough that the lattice has collapsed into a driven bed.
+constexpr std::int64_t kSettleSteps = 3000;  // the lattice has collapsed into a driven bed
+
+// The scene with the grains of its bed after kSettleSteps, as explicit grains.
+Scene settled(Scene s) {
+  Simulation sim(s);
+  sim.advance(kSettleSteps);
+  const Snapshot snap = sim.snapshot();
+  for (std::size_t i = 0; i < snap.pos.size(); ++i) {
+    s.grains.initial.push_back({snap.pos[i], snap.vel[i], snap.diameter[i]});
+  }
+  return s;
+}
+
+// A settled bed in a world of its own, its list built, for the pair loop and the rebuild alone.
 struct Fluidized {
   explicit Fluidized(std::int64_t n, int threads = 1)
-      : scene(bed(n, threads)), world(scene, derive(scene)) {
+      : scene(settled(bed(n, threads))), world(scene, derive(scene)) {
     place_initial_grains(world);
     effects = compose_effects(scene, world);
     pairs = make_pair_forces(scene, false);
-    for (int s = 0; s < 3000; ++s) step();
-    settle();
-  }
-  // As Simulation's step between frames, without the effects' hooks and the guard: the closing
-  // half kick is put off into the next step's pass.
-  void step() {
-    GrainState& g = world.grains;
-    const double dt = world.dt;
-    kick_drift_grains(g, kick_pending, 0.5 * dt, dt, 0, g.active);
-    world.time = static_cast<double>(++world.step) * dt;
     compute_forces(world, *pairs, effects);
-    kick_pending = true;
-  }
-  void settle() {
-    if (kick_pending) kick_grains(world.grains, 0.5 * world.dt, 0, world.grains.active);
-    kick_pending = false;
   }
   Scene scene;
   World world;
   std::vector<ComposedEffect> effects;
   std::unique_ptr<PairForces> pairs;
-  bool kick_pending = false;
 };
 
 void BM_PairLoop(benchmark::State& state) {
@@ -82,10 +80,14 @@ void BM_NeighborRebuild(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+// Simulation's own steps, 10 at a time, as it runs them between frames (each step's closing half
+// kick but the last put off into the next step's pass), with every effect and the guard.
 void BM_Step(benchmark::State& state) {
-  Fluidized f(state.range(0));
-  for (auto _ : state) f.step();
-  state.SetItemsProcessed(state.iterations() * state.range(0));
+  constexpr std::int64_t kSteps = 10;
+  Simulation sim(bed(state.range(0)));
+  sim.advance(kSettleSteps);
+  for (auto _ : state) sim.advance(kSteps);
+  state.SetItemsProcessed(state.iterations() * kSteps * state.range(0));
 }
 
 // The drift's pass over the arrays of `grains` grains (80 bytes each), repeated `passes` times in
