@@ -7,9 +7,9 @@ target_compile_definitions(effect_cost PRIVATE GRAINSTORM_SCENES_DIR="${PROJECT_
 add_executable(peer_bed peer_bed.cpp)
 target_link_libraries(peer_bed PRIVATE grainstorm_core grainstorm_warnings)
 
-# What moving a halo of grains between the two cores costs a step (docs/performance.md, Threads).
-add_executable(halo_cost halo_cost.cpp)
-target_link_libraries(halo_cost PRIVATE Threads::Threads grainstorm_warnings)
+# How long a cache line takes between the two CPUs (bench/peers.sh prints it by each two-core run).
+add_executable(handoff handoff.cpp)
+target_link_libraries(handoff PRIVATE Threads::Threads grainstorm_warnings)
 
 # Checks the cost model's estimates against real runs of 100 to 10^5 grains.
 add_executable(cost_check cost_check.cpp)

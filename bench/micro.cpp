@@ -2,7 +2,7 @@
 // (spring-dashpot, vibrating floor, 828 grains or the size given by the benchmark argument):
 // the pair loop, a neighbour-list rebuild, and steps as Simulation runs them between frames.
 // items/s = particle-steps/s. BM_PairLoop's second argument is the thread count, so its scaling
-// shows without a full run. BM_TeamPass times the thread team itself on the drift's pass.
+// shows without a full run.
 #include <benchmark/benchmark.h>
 
 #include <numbers>
@@ -12,7 +12,6 @@
 #include "grainstorm/simulation.hpp"
 #include "initial_state.hpp"
 #include "pair_forces.hpp"
-#include "verlet.hpp"
 #include "world.hpp"
 
 namespace grainstorm {
@@ -90,29 +89,6 @@ void BM_Step(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kSteps * state.range(0));
 }
 
-// The drift's pass over the arrays of `grains` grains (80 bytes each), repeated `passes` times in
-// one parallel region of a team of `threads`: with 0 passes, the region's own cost; with one
-// thread against two, how far a pass over cached (13248) or uncached (100k) data scales here.
-void BM_TeamPass(benchmark::State& state) {
-  ThreadTeam team(static_cast<int>(state.range(0)));
-  const auto passes = state.range(1);
-  const std::int64_t grains = state.range(2);
-  std::vector<std::vector<double>> a(10, std::vector<double>(grains, 1e-3));
-  const auto pass = [&a](std::int64_t begin, std::int64_t end) {
-    for (int axis = 0; axis < 3; ++axis) {
-      kick_drift_axis(a[axis].data(), a[3 + axis].data(), a[6 + axis].data(), a[9].data(), 1e-3,
-                      1e-3, begin, end);
-    }
-  };
-  for (auto _ : state) {
-    team.parallel_for(grains, [&](int, std::int64_t begin, std::int64_t end) {
-      for (std::int64_t p = 0; p < passes; ++p) pass(begin, end);
-    });
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations() * grains * passes);
-}
-
 BENCHMARK(BM_PairLoop)
     ->Args({828, 1})
     ->Args({13248, 1})
@@ -122,13 +98,6 @@ BENCHMARK(BM_PairLoop)
     ->UseRealTime();
 BENCHMARK(BM_NeighborRebuild)->Arg(828)->Arg(13248);
 BENCHMARK(BM_Step)->Arg(828)->Arg(13248);
-BENCHMARK(BM_TeamPass)
-    ->Args({2, 0, 13248})
-    ->Args({1, 1, 13248})
-    ->Args({2, 1, 13248})
-    ->Args({1, 1, 100000})
-    ->Args({2, 1, 100000})
-    ->UseRealTime();
 
 }  // namespace
 }  // namespace grainstorm

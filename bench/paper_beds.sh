@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the paper's three beds (scenes/bed-{288,540,828}.json) to completion on one thread and prints
 # each summary's particle-steps per second; with PEERS=1 also runs LAMMPS on its similar
-# spring-dashpot bed of 828 grains (../shared/peers/run_peers.sh) in the same session.
+# spring-dashpot bed of 828 grains (../shared/peers/run_peers.sh) right after them.
 # Usage: bench/paper_beds.sh   (after scripts/build.sh release)
 set -euo pipefail
 cd "$(dirname "$0")/.."

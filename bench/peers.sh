@@ -9,7 +9,7 @@
 # particle-steps per second, mean height and kinetic energy per grain with their standard errors
 # (8 batch means of samples every 1000 steps; the decks run as given except that their thermo
 # output comes every 1000 steps instead of 10000), and ratios. Around each two-core run it
-# measures how long a cache line takes between the two CPUs (bench/halo_cost.cpp): the host moves
+# measures how long a cache line takes between the two CPUs (bench/handoff.cpp): the host moves
 # the vCPUs between nearby cores and cores on different dies, and the speed-ups depend on which.
 # Usage: bench/peers.sh   (after scripts/build.sh release; installs lammps/liggghts if missing)
 # Environment: REPEATS (3), SIZES ("288 828 13248"), BIG (100000; 0 skips it), PEERS_DIR.
@@ -18,7 +18,7 @@ source "$(dirname "$0")/peer_common.sh"
 repeats="${REPEATS:-3}"
 results="$work/results.txt"
 handoffs="$work/handoffs.txt"
-handoff() { echo "$1 $2 $(build/release/bench/halo_cost --handoff)" >>"$handoffs"; }  # N REPEAT
+handoff() { echo "$1 $2 $(build/release/bench/handoff)" >>"$handoffs"; }  # N REPEAT
 
 for n in ${SIZES:-288 828 13248}; do
   data="$(data_for "$n")"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Cost per particle-step against N on the peers' vibrated bed (issue 4, criterion 3), one thread.
+# Cost per particle-step against N on the peers' vibrated bed, one thread.
 # Beds of the same depth, 13 layers (N grains in a box of edge 8 sqrt(N/828) d, from 288 to 100k
 # grains), and the peers' own 288-grain bed (8 x 8 d, 4.6 layers: shallower, so fewer contacts
 # per grain). Each same-depth bed is settled 4000 steps, so that all are in the same state (their

@@ -1,6 +1,6 @@
 // The velocity-Verlet loops, one axis at a time over raw `__restrict` arrays: through the vectors
 // the compiler must assume that a store to one array changes the others, and would not vectorize.
-// Then the passes over a range of grains, all three axes, that Simulation and bench/micro run.
+// Then the passes over a range of grains, all three axes, that Simulation runs.
 #pragma once
 
 #include <cstdint>
