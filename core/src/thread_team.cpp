@@ -6,13 +6,14 @@ namespace grainstorm {
 
 namespace {
 // Long enough to bridge the serial code between two loops of a step, and the host's short stalls
-// of the other thread (with 50 us, 1000-5000 sleeps in 12000 steps of 13248 grains, each costing
-// a wake-up; with 500 us, about 100), short enough not to matter to other jobs on the machine
-// when the simulation is done.
+// of the other thread (a shorter spin made a thread sleep, and pay a wake-up, many times a step),
+// short enough not to matter to other jobs on the machine when the simulation is done. The
+// two-thread runs of bench/peers.sh measure the choice.
 constexpr auto kSpin = std::chrono::microseconds(500);
 // After this long the thread we wait for may be waiting for our core (more threads than cores:
 // two workers' jobs on two threads each, or ctest -j2): yielding lets it run. A region's usual
-// waits are shorter; yielding in them from the start cost 15 % at 828 grains on two threads.
+// waits are shorter, and yielding in them slows a small bed on two threads (bench/ensemble.sh
+// measures both: its both2 way has more threads than cores, its threads2 way as many).
 constexpr auto kYieldAfter = std::chrono::microseconds(20);
 }  // namespace
 

@@ -58,8 +58,8 @@ class ThreadTeam {
   int parts_ = 1;
   bool shared_ = false;  // parts taken in turn (parallel_chunks) or one per thread
   // Per thread: its next own chunk to take. Each on a cache line of its own: the threads take
-  // their own chunks at the same moments, and on this machine's two dies a line shared between
-  // them costs 200-300 ns a take.
+  // their own chunks at the same moments, and a line shared between two cores costs a transfer
+  // a take (bench/handoff measures one).
   struct alignas(64) NextChunk {
     std::atomic<int> index{0};
   };
