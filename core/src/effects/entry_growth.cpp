@@ -67,7 +67,7 @@ void EntryGrowth::find_near(const World& w, Growing& k) const {
     if (j != k.slot && can_reach(w, k.slot, j)) k.near.push_back(j);
 }
 
-// No grain moves more than the skin between rebuilds (neighbor_list.hpp), so one that is further
+// No grain moves more than the skin between rebuilds (StraySearch::stale), so one that is further
 // than both full radii and twice the skin cannot reach the growing grain before the next one.
 bool EntryGrowth::can_reach(const World& w, std::int64_t i, std::int64_t j) {
   const GrainState& g = w.grains;
