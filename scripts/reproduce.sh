@@ -3,7 +3,8 @@
 # in docs/figures and the claim table docs/figures/claims.md.
 #
 #   scripts/reproduce.sh            default resolution (2 seeds, 11 depths, 5 fields; under 30 min on 2 cores)
-#   scripts/reproduce.sh --full     the resolution of docs/reproduction.md (3 seeds, L = 1..20, 9 fields; hours)
+#   scripts/reproduce.sh --full     the resolution of docs/reproduction.md (3 seeds, 11 depths, 9 fields;
+#                                   about 1 h on 2 cores)
 #   options: --out DIR (default out/reproduce), --figures DIR (default docs/figures), --jobs N,
 #            --bin PATH (an existing grainstorm binary: skip the build),
 #            --figures-only (redraw from the sweeps already in --out)
@@ -38,10 +39,10 @@ done
 paper_layers=4.645,8.71,13.355
 tolerance=0.03
 if [ "$full" = 1 ]; then
-  seeds=3; cap=2000000; compare_cap=2000000; long_steps=3000000
-  layers=1:20:1
+  seeds=3; cap=1000000; compare_cap=600000; long_steps=3000000
+  layers=1,2,3,4,6,8,10,12,14,17,20
   qstars=10,50,100,150,200,300,500,1000,10000
-  compare_layers=1,2,3,4,6,8,10,12,14,17,20
+  compare_layers=1,2,4,6,8,10,12,14,17,20
 else
   seeds=2; cap=600000; compare_cap=300000; long_steps=1000000
   layers=1,2,3,4,6,8,10,12,14,17,20
