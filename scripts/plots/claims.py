@@ -126,6 +126,27 @@ def c3(qmap, qref):
     return ok, rows
 
 
+def c3_table(qmap):
+    """One row per Q*: the peak of |Q| over L and the Eq. 3 fits, on the points used."""
+    all_fits = fits(qmap)
+    lines = ["| Q* | points used | max \\|Q\\| at L (vertex) | \\|Q\\| at the ends | interior peak "
+             "| Eq. 3, ε free: ε, β, peak L, χ²/dof | ε = 0.7: χ²/dof |", "|" + "---|" * 7]
+    for key, pts in model_groups(qmap):
+        kept, _ = usable(pts)
+        pk = peak_of(kept, "mean_abs_charge")
+        where = f"{pk['layers']:g}" + (f" ({vertex(kept, pk['k']):.1f})" if pk["interior"] else "")
+        ends = " / ".join(pm(*metric(p, "mean_abs_charge")) for p in (kept[0], kept[-1]))
+        fit = find_fit(all_fits, key, "mean_abs_charge")
+        fit7 = find_fit(all_fits, key, "mean_abs_charge", fit_eps=False)
+        free = (f"{pm(fit['eps']['value'], fit['eps']['stderr'])}, "
+                f"{pm(fit['beta']['value'], fit['beta']['stderr'])}, {peak_text(fit)}, "
+                f"{fit['chi2_per_dof']:.3g}") if fit else "-"
+        held = f"{fit7['chi2_per_dof']:.3g}" if fit7 else "-"
+        lines.append(f"| {key[0]:g} | {len(kept)} of {len(pts)} | {pm(pk['mean'], pk['stderr'])} at {where} "
+                     f"| {ends} | {'yes' if pk['interior'] else 'no'} | {free} | {held} |")
+    return lines
+
+
 def c4(qmap, qref):
     per_q = []
     for key, pts in model_groups(qmap):
@@ -269,6 +290,7 @@ def main():
     for name, (ok, rows) in results.items():
         lines += ["", f"### {name}: {verdict(ok)}", ""] + [f"- {r}" for r in rows]
     lines += ["", "### Other readings of the model", ""] + [f"- {r}" for r in choices]
+    lines += ["", "### C3 by field", ""] + c3_table(sub("qmap"))
     lines += ["", f"### What sets |Q| at Q*_ref = {qref:g}", ""] + mechanism(sub("qmap"), qref)
     with open(os.path.join(out, "claims.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
