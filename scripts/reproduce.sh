@@ -2,9 +2,8 @@
 # Reruns the paper reproduction of docs/reproduction.md: the sweeps, the Eq. 3 fits, every figure
 # in docs/figures and the claim table docs/figures/claims.md.
 #
-#   scripts/reproduce.sh            default resolution (2 seeds, 11 depths, 5 fields; under 30 min on 2 cores)
-#   scripts/reproduce.sh --full     the resolution of docs/reproduction.md (3 seeds, 11 depths, 9 fields;
-#                                   about 1 h on 2 cores)
+#   scripts/reproduce.sh            default resolution (2 seeds, 11 depths, 8 fields; under 30 min on 2 cores)
+#   scripts/reproduce.sh --full     3 seeds, 11 depths, 9 fields, a 1e6-step cap (about 4 h on 2 cores)
 #   options: --out DIR (default out/reproduce), --figures DIR (default docs/figures), --jobs N,
 #            --bin PATH (an existing grainstorm binary: skip the build),
 #            --figures-only (redraw from the sweeps already in --out)
@@ -46,7 +45,7 @@ if [ "$full" = 1 ]; then
 else
   seeds=2; cap=600000; compare_cap=300000; long_steps=1000000
   layers=1,2,3,4,6,8,10,12,14,17,20
-  qstars=10,50,150,300,1000
+  qstars=10,50,100,150,200,300,500,1000
   compare_layers=2,4,8,12,17
 fi
 plateau=(--until-plateau "$tolerance" --steps "$cap" --warmup 20000)

@@ -31,7 +31,7 @@ def main():
     ax.set_ylabel("solids fraction φ")
     ax.set_title(f"solids fraction profiles, Q* = {qstar:g} (solid: L >= 11)")
     ax.legend(fontsize=7, ncol=2)
-    save(fig, out, f"fig2c_solids_fraction_q{qstar:g}.png")
+    save(fig, out, "fig2c_solids_fraction.png")
 
 
 if __name__ == "__main__":
