@@ -18,6 +18,7 @@ add_library(grainstorm_rpc STATIC
   notifications.cpp
   options.cpp
   params.cpp
+  rpc_errors.cpp
   sqlite.cpp)
 target_include_directories(grainstorm_rpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(grainstorm_rpc PUBLIC GRAINSTORM_VERSION="${PROJECT_VERSION}")

@@ -7,8 +7,8 @@
 #include <utility>
 
 #include "grainstorm/protocol/frame_json.hpp"
-#include "grainstorm/protocol/rpc.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
+#include "job_error.hpp"
 #include "job_runner.hpp"
 #include "notifications.hpp"
 
@@ -16,29 +16,27 @@ namespace grainstorm::server {
 namespace {
 
 using nlohmann::json;
-namespace rpc = protocol::rpc;
 
 Scene parse_scene_param(const json& doc) {
   try {
     return protocol::parse_scene(doc);
   } catch (const protocol::ValidationError& e) {
-    throw rpc::invalid_params("/scene" + e.path(), e.reason());
+    throw JobError::in_scene(JobError::Kind::invalid_scene, e.path(), e.reason());
   }
 }
 
 void check_limit(std::int64_t value, std::int64_t limit, const char* path, const char* what) {
   if (value <= limit) return;
-  throw rpc::Error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
-                   json{{"path", path},
-                        {"reason", std::to_string(value) + " " + what +
-                                       " exceed this server's limit of " + std::to_string(limit)},
-                        {"limit", limit}});
+  throw JobError::in_scene(JobError::Kind::limit_exceeded, path,
+                           std::to_string(value) + " " + what + " exceed this server's limit of " +
+                               std::to_string(limit),
+                           limit);
 }
 
-rpc::Error store_unwritable(const StoreUnwritable& e, const std::string& what) {
-  return rpc::Error(rpc::code::store_unavailable, rpc::message_for(rpc::code::store_unavailable),
-                    json{{"reason", "the job store takes no writes now (" + std::string(e.what()) +
-                                        "); " + what + "; try again later"}});
+JobError store_unwritable(const StoreUnwritable& e, const std::string& what) {
+  return JobError(JobError::Kind::store_unwritable, "the job store takes no writes now (" +
+                                                        std::string(e.what()) + "); " + what +
+                                                        "; try again later");
 }
 
 }  // namespace
@@ -92,40 +90,38 @@ void JobManager::recover() {
 
 Scene JobManager::validate(const json& scene) const {
   Scene parsed = parse_scene_param(scene);
-  check_limit(parsed.grains.count, limits_.max_grains, "/scene/grains/count", "grains");
-  check_limit(parsed.run.steps, limits_.max_steps, "/scene/run/steps", "steps");
-  check_limit(parsed.run.threads, limits_.max_threads, "/scene/run/threads", "threads");
+  check_limit(parsed.grains.count, limits_.max_grains, "/grains/count", "grains");
+  check_limit(parsed.run.steps, limits_.max_steps, "/run/steps", "steps");
+  check_limit(parsed.run.threads, limits_.max_threads, "/run/threads", "threads");
   const std::int64_t frame_bytes = protocol::frame_bytes_bound(parsed);
-  check_limit(frame_bytes, limits_.max_frame_bytes, "/scene/output",
+  check_limit(frame_bytes, limits_.max_frame_bytes, "/output",
               "bytes per frame (histogram_bins and profile slices)");
   // In double: flags may raise both factors far enough to overflow an int64.
   const double job_bytes =
       static_cast<double>(frame_bytes) * static_cast<double>(protocol::frame_count_bound(parsed));
   check_limit(static_cast<std::int64_t>(std::min(job_bytes, 9e18)), limits_.max_job_bytes,
-              "/scene/output/every", "bytes of frames in all (steps / every frames)");
+              "/output/every", "bytes of frames in all (steps / every frames)");
   return parsed;
 }
 
 JobManager::Submission JobManager::submit(const json& scene, int priority,
                                           std::optional<std::string> id) {
-  if (stopping_) throw rpc::Error(rpc::code::shutting_down, "server is shutting down");
+  if (stopping_) throw JobError(JobError::Kind::shutting_down, "server is shutting down");
   JobRecord job = make_record(protocol::to_json(validate(scene)), priority, id.value_or(""));
 
   std::lock_guard lock(submit_mutex_);
   if (id) {
     if (auto existing = store_.find(*id)) {
       if (existing->scene == job.scene) return {std::move(*existing), false};
-      throw rpc::Error(rpc::code::id_conflict, "job id already used for another scene",
-                       json{{"path", "/id"}, {"reason", "a job with this id has another scene"}});
+      throw JobError(JobError::Kind::id_conflict, "a job with this id has another scene");
     }
   } else {
     job.id = new_id();
   }
   // Only submissions push, and they hold submit_mutex_, so the room found here is still there.
   if (queue_.size() >= queue_.capacity()) {
-    throw rpc::Error(rpc::code::queue_full, rpc::message_for(rpc::code::queue_full),
-                     json{{"reason", "the queue holds its limit of " +
-                                         std::to_string(queue_.capacity()) + " jobs"}});
+    throw JobError(JobError::Kind::queue_full,
+                   "the queue holds its limit of " + std::to_string(queue_.capacity()) + " jobs");
   }
   job.order = next_order_++;
   try {
@@ -164,8 +160,7 @@ namespace {
 
 JobRecord known(std::optional<JobRecord> job, std::string_view id) {
   if (!job) {
-    throw rpc::Error(rpc::code::unknown_job, rpc::message_for(rpc::code::unknown_job),
-                     json{{"path", "/id"}, {"reason", "no job \"" + std::string(id) + "\""}});
+    throw JobError(JobError::Kind::unknown_job, "no job \"" + std::string(id) + "\"");
   }
   return std::move(*job);
 }
@@ -178,6 +173,14 @@ JobRecord JobManager::get(std::string_view id) const {
 
 JobRecord JobManager::get_with_texts(std::string_view id) const {
   return known(store_.find(id), id);
+}
+
+JobRecord JobManager::result(std::string_view id) const {
+  JobRecord job = get_with_texts(id);
+  if (!is_terminal(job.state)) {
+    throw JobError::not_finished(job.state, "job is " + std::string(to_string(job.state)));
+  }
+  return job;
 }
 
 JobRecord JobManager::cancel(std::string_view id) {
@@ -208,11 +211,8 @@ JobRecord JobManager::cancel(std::string_view id) {
 void JobManager::remove(std::string_view id) {
   const JobRecord job = get(id);
   if (!is_terminal(job.state)) {
-    throw rpc::Error(
-        rpc::code::job_not_finished, rpc::message_for(rpc::code::job_not_finished),
-        json{{"path", "/id"},
-             {"reason", "job is " + std::string(to_string(job.state)) + ": cancel it first"},
-             {"state", to_string(job.state)}});
+    throw JobError::not_finished(
+        job.state, "job is " + std::string(to_string(job.state)) + ": cancel it first");
   }
   try {
     if (!store_.remove(id)) get(id);  // deleted meanwhile: unknown now

@@ -17,6 +17,7 @@
 #include "frame_hub.hpp"
 #include "grainstorm/scene.hpp"
 #include "job.hpp"
+#include "job_error.hpp"
 #include "job_queue.hpp"
 #include "job_store.hpp"
 
@@ -49,24 +50,26 @@ class JobManager {
   // that reached max_crashes), and applies the retention.
   void recover();
 
-  // Parses a scene param and checks it against the limits; throws protocol::rpc::Error with
-  // data.path under /scene.
+  // Parses a scene param and checks it against the limits; throws JobError (invalid scene, limit
+  // exceeded) with the path into the scene.
   Scene validate(const nlohmann::json& scene) const;
 
   struct Submission {
     JobRecord job;
     bool created = false;  // false: the id existed with the same scene (an idempotent retry)
   };
-  // Throws protocol::rpc::Error: invalid scene (-32602), limits, queue full, id conflict, store
-  // unavailable.
+  // Throws JobError: shutting down, invalid scene, limit exceeded, id conflict, queue full, store
+  // unwritable.
   Submission submit(const nlohmann::json& scene, int priority, std::optional<std::string> id);
   JobRecord get(std::string_view id) const;  // without scene and summary; throws unknown job
   JobRecord get_with_texts(std::string_view id) const;
+  // The job with its texts once it ended; throws unknown job, not finished.
+  JobRecord result(std::string_view id) const;
   // Queued: removed and cancelled at once (or, if the store cannot record it, left queued and an
   // error); running: stops at its next step boundary.
   JobRecord cancel(std::string_view id);
-  // Deletes a finished job and its frames; throws unknown job, job not finished, store
-  // unavailable.
+  // Deletes a finished job and its frames; throws JobError: unknown job, not finished, store
+  // unwritable.
   void remove(std::string_view id);
   // Why a job is paused (it waits for the store to take writes); nullopt when it is not.
   std::optional<std::string> paused(std::string_view id) const;

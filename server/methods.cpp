@@ -1,10 +1,12 @@
 #include "methods.hpp"
 
 #include <limits>
+#include <utility>
 
 #include "grainstorm/protocol/rpc.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 #include "params.hpp"
+#include "rpc_errors.hpp"
 
 namespace grainstorm::server {
 namespace {
@@ -165,46 +167,54 @@ json watch(const MethodContext& ctx, const json& params, Connection& caller) {
 }
 
 json result(const MethodContext& ctx, const json& params) {
-  const JobRecord job = ctx.jobs.get_with_texts(Params(params, {"id"}).string("id"));
-  if (!is_terminal(job.state)) {
-    throw rpc::Error(rpc::code::job_not_finished, rpc::message_for(rpc::code::job_not_finished),
-                     json{{"path", "/id"},
-                          {"reason", "job is " + std::string(to_string(job.state))},
-                          {"state", to_string(job.state)}});
-  }
+  const JobRecord job = ctx.jobs.result(Params(params, {"id"}).string("id"));
   json out{{"id", job.id}, {"state", to_string(job.state)}};
   if (!job.error.empty()) out["error"] = job.error;
   if (!job.summary.empty()) out["summary"] = json::parse(job.summary);
   return out;
 }
 
+// The job layer's errors become JSON-RPC errors here, for every method alike.
+Method mapping_job_errors(Method method) {
+  return [method = std::move(method)](const json& params, Connection& caller) {
+    try {
+      return method(params, caller);
+    } catch (const JobError& e) {
+      throw rpc_error(e);
+    }
+  };
+}
+
 }  // namespace
 
-void add_methods(Dispatcher& d, const MethodContext& ctx) {
+void add_methods(Dispatcher& dispatcher, const MethodContext& ctx) {
+  using W = Dispatcher::Writes;
+  const auto add = [&dispatcher](std::string name, Method method, W writes = W::no) {
+    dispatcher.add(std::move(name), mapping_job_errors(std::move(method)), writes);
+  };
   // Methods keep a pointer to the context, which main() keeps alive while the server runs.
   const MethodContext* c = &ctx;
-  d.add("server.info", [c](const json& params, Connection&) {
+  add("server.info", [c](const json& params, Connection&) {
     Params(params, {});
     return server_info(*c);
   });
-  d.add("scene.validate", [c](const json& params, Connection&) {
+  add("scene.validate", [c](const json& params, Connection&) {
     return json{
         {"scene", protocol::describe(c->jobs.validate(Params(params, {"scene"}).object("scene")))}};
   });
-  using W = Dispatcher::Writes;
-  d.add(
+  add(
       "job.submit", [c](const json& params, Connection&) { return submit(*c, params); }, W::yes);
-  d.add("job.status", [c](const json& params, Connection&) {
+  add("job.status", [c](const json& params, Connection&) {
     return job_json(*c, c->jobs.get(Params(params, {"id"}).string("id")));
   });
-  d.add("job.list", [c](const json& params, Connection&) { return list(*c, params); });
-  d.add(
+  add("job.list", [c](const json& params, Connection&) { return list(*c, params); });
+  add(
       "job.cancel", [c](const json& params, Connection&) { return cancel(*c, params); }, W::yes);
-  d.add(
+  add(
       "job.delete", [c](const json& params, Connection&) { return remove(*c, params); }, W::yes);
-  d.add("job.watch",
-        [c](const json& params, Connection& caller) { return watch(*c, params, caller); });
-  d.add("job.result", [c](const json& params, Connection&) { return result(*c, params); });
+  add("job.watch",
+      [c](const json& params, Connection& caller) { return watch(*c, params, caller); });
+  add("job.result", [c](const json& params, Connection&) { return result(*c, params); });
 }
 
 }  // namespace grainstorm::server

@@ -4,7 +4,8 @@ add_executable(server_unit_tests
   line_framer_test.cpp
   dispatcher_test.cpp
   job_queue_test.cpp
-  job_store_test.cpp)
+  job_store_test.cpp
+  rpc_errors_test.cpp)
 target_link_libraries(server_unit_tests PRIVATE grainstorm_server GTest::gtest_main
                       grainstorm_warnings)
 # Listed from the sources (not discovered), so that each test can carry both labels: discovery
