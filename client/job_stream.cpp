@@ -70,10 +70,7 @@ std::string follow_job(RpcClient& client, const std::string& id, std::int64_t fr
       }
     } else if (method == "job.error") {
       // The server could not read the rest of the stream: as an error answer would say it.
-      const json& error = params.at("error");
-      throw protocol::rpc::Error(error.value("code", protocol::rpc::code::internal_error),
-                                 error.value("message", std::string("error")),
-                                 error.value("data", json()));
+      throw protocol::rpc::error_from(params.at("error"));
     } else if (method == "job.gap") {
       client.call("job.watch", {{"id", id}, {"from_seq", next}});
     } else if (method == "job.state" && terminal(params.at("state"))) {

@@ -16,12 +16,11 @@ using nlohmann::json;
 namespace rpc = protocol::rpc;
 
 rpc::Error error_of(int code, std::string reason) {
-  return rpc::Error(code, rpc::message_for(code), json{{"reason", std::move(reason)}});
+  return rpc::standard_error(code, json{{"reason", std::move(reason)}});
 }
 
-rpc::Error limit_error(std::string reason, std::size_t limit) {
-  return rpc::Error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
-                    json{{"reason", std::move(reason)}, {"limit", limit}});
+rpc::Error limit_error(const std::string& reason, std::size_t limit) {
+  return rpc::limit_exceeded(reason, static_cast<std::int64_t>(limit));
 }
 
 // Integers only: a number that does not fit 64 bits reads as a double and would come back
@@ -67,8 +66,7 @@ std::variant<json, std::string> Dispatcher::parse(std::string_view line) {
   } catch (const protocol::JsonTextError& e) {
     json data{{"reason", e.reason()}};
     if (!e.path().empty()) data["path"] = e.path();
-    const rpc::Error error(rpc::code::parse_error, rpc::message_for(rpc::code::parse_error), data);
-    return encode(rpc::error_response(nullptr, error));
+    return encode(rpc::error_response(nullptr, rpc::standard_error(rpc::code::parse_error, data)));
   }
 }
 

@@ -74,9 +74,11 @@ void Listener::on_accept(const boost::system::error_code& ec, tcp::socket socket
 // One error line, then the connection closes: the client learns why instead of hanging.
 void Listener::reject(tcp::socket socket) {
   spdlog::warn("connection limit of {} reached, refusing a client", max_connections_);
-  const rpc::Error error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
-                         {{"reason", "the server accepts at most " +
-                                         std::to_string(max_connections_) + " connections"}});
+  // Without `limit` in data, as this line has always been; server.info says max_connections.
+  const auto error =
+      rpc::standard_error(rpc::code::limit_exceeded,
+                          {{"reason", "the server accepts at most " +
+                                          std::to_string(max_connections_) + " connections"}});
   auto line =
       std::make_shared<const std::string>(rpc::error_response(nullptr, error).dump() + "\n");
   auto shared = std::make_shared<tcp::socket>(std::move(socket));

@@ -72,8 +72,8 @@ void authorize(const MethodContext& ctx, const json& params, const char* method)
   if (it != params.end() && it->is_string() && same_token(it->get<std::string>(), ctx.token)) {
     return;
   }
-  throw rpc::Error(
-      rpc::code::unauthorized, rpc::message_for(rpc::code::unauthorized),
+  throw rpc::standard_error(
+      rpc::code::unauthorized,
       json{{"path", "/token"},
            {"reason", std::string(method) + " needs the server's token in params.token"}});
 }

@@ -40,10 +40,10 @@ SharedLine paused_line(const std::string& job_id, JobState state, const std::str
 SharedLine watch_error_line(const std::string& job_id, std::int64_t from_seq,
                             const std::string& reason) {
   namespace rpc = protocol::rpc;
-  const json error{{"code", rpc::code::internal_error},
-                   {"message", rpc::message_for(rpc::code::internal_error)},
-                   {"data", {{"reason", reason}, {"from_seq", from_seq}}}};
-  return line_of(rpc::notification("job.error", {{"id", job_id}, {"error", error}}));
+  const auto error = rpc::standard_error(rpc::code::internal_error,
+                                         json{{"reason", reason}, {"from_seq", from_seq}});
+  return line_of(
+      rpc::notification("job.error", {{"id", job_id}, {"error", rpc::error_object(error)}}));
 }
 
 SharedLine gap_line(const std::string& job_id, std::int64_t from_seq, std::int64_t to_seq) {

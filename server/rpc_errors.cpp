@@ -10,10 +10,6 @@ using nlohmann::json;
 namespace rpc = protocol::rpc;
 using Kind = JobError::Kind;
 
-rpc::Error standard(int code, json data) {
-  return rpc::Error(code, rpc::message_for(code), std::move(data));
-}
-
 json about_id(const JobError& e) {
   return json{{"path", "/id"}, {"reason", e.reason()}};
 }
@@ -27,25 +23,26 @@ rpc::Error rpc_error(const JobError& e) {
     case Kind::invalid_scene:
       return rpc::invalid_params("/scene" + e.scene_path(), e.reason());
     case Kind::limit_exceeded:
-      return standard(rpc::code::limit_exceeded, json{{"path", "/scene" + e.scene_path()},
-                                                      {"reason", e.reason()},
-                                                      {"limit", e.limit().value_or(0)}});
+      return rpc::standard_error(rpc::code::limit_exceeded,
+                                 json{{"path", "/scene" + e.scene_path()},
+                                      {"reason", e.reason()},
+                                      {"limit", e.limit().value_or(0)}});
     case Kind::id_conflict:
       return rpc::Error(rpc::code::id_conflict, "job id already used for another scene",
                         about_id(e));
     case Kind::queue_full:
-      return standard(rpc::code::queue_full, json{{"reason", e.reason()}});
+      return rpc::standard_error(rpc::code::queue_full, json{{"reason", e.reason()}});
     case Kind::unknown_job:
-      return standard(rpc::code::unknown_job, about_id(e));
+      return rpc::standard_error(rpc::code::unknown_job, about_id(e));
     case Kind::not_finished: {
       json data = about_id(e);
       data["state"] = to_string(e.state().value_or(JobState::queued));
-      return standard(rpc::code::job_not_finished, std::move(data));
+      return rpc::standard_error(rpc::code::job_not_finished, std::move(data));
     }
     case Kind::store_unwritable:
-      return standard(rpc::code::store_unavailable, json{{"reason", e.reason()}});
+      return rpc::standard_error(rpc::code::store_unavailable, json{{"reason", e.reason()}});
   }
-  return standard(rpc::code::internal_error, json{{"reason", e.reason()}});
+  return rpc::standard_error(rpc::code::internal_error, json{{"reason", e.reason()}});
 }
 
 }  // namespace grainstorm::server

@@ -32,8 +32,7 @@ SharedLine line_of(std::string text) {
 }
 
 SharedLine limit_line(const std::string& reason, std::size_t limit) {
-  const rpc::Error error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
-                         json{{"reason", reason}, {"limit", limit}});
+  const auto error = rpc::limit_exceeded(reason, static_cast<std::int64_t>(limit));
   return line_of(encode(rpc::error_response(nullptr, error)));
 }
 
@@ -49,10 +48,9 @@ class Session::Call final : public Connection {
 
   void watch(const std::string& job_id, std::int64_t from_seq) override {
     if (!watching_.contains(job_id) && watching_.size() >= max_watches_) {
-      throw rpc::Error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
-                       json{{"reason", "a connection may watch at most " +
-                                           std::to_string(max_watches_) + " jobs"},
-                            {"limit", max_watches_}});
+      throw rpc::limit_exceeded(
+          "a connection may watch at most " + std::to_string(max_watches_) + " jobs",
+          static_cast<std::int64_t>(max_watches_));
     }
     watching_.insert(job_id);
     // Read here, so that a store that cannot be read fails this request (-32603).
@@ -208,8 +206,7 @@ void Session::respond(const json& message, Call& call) {
     answer = dispatcher_.handle(message, call);
   } catch (const std::exception& e) {  // the dispatcher answers a method's own exceptions
     spdlog::error("request failed: {}", e.what());
-    const rpc::Error error(rpc::code::internal_error, rpc::message_for(rpc::code::internal_error),
-                           json{{"reason", e.what()}});
+    const auto error = rpc::standard_error(rpc::code::internal_error, json{{"reason", e.what()}});
     answer = encode(rpc::error_response(nullptr, error));
   }
   answered(std::move(answer), call);

@@ -42,9 +42,16 @@ const char* message_for(int c) {
 Error::Error(int c, std::string message, json data)
     : std::runtime_error(std::move(message)), code_(c), data_(std::move(data)) {}
 
+Error standard_error(int c, json data) {
+  return Error(c, message_for(c), std::move(data));
+}
+
 Error invalid_params(const std::string& path, const std::string& reason) {
-  return Error(code::invalid_params, message_for(code::invalid_params),
-               json{{"path", path}, {"reason", reason}});
+  return standard_error(code::invalid_params, json{{"path", path}, {"reason", reason}});
+}
+
+Error limit_exceeded(const std::string& reason, std::int64_t limit) {
+  return standard_error(code::limit_exceeded, json{{"reason", reason}, {"limit", limit}});
 }
 
 json request(const json& id, const std::string& method, json params) {
@@ -60,17 +67,22 @@ json result_response(const json& id, json result) {
 }
 
 json error_response(const json& id, const Error& error) {
+  return json{{"jsonrpc", kVersion}, {"id", id}, {"error", error_object(error)}};
+}
+
+json error_object(const Error& error) {
   json body{{"code", error.code()}, {"message", error.what()}};
   if (!error.data().is_null()) body["data"] = error.data();
-  return json{{"jsonrpc", kVersion}, {"id", id}, {"error", std::move(body)}};
+  return body;
+}
+
+Error error_from(const json& e) {
+  return Error(e.value("code", code::internal_error), e.value("message", std::string("error")),
+               e.value("data", json()));
 }
 
 json result_or_throw(const json& response) {
-  if (response.contains("error")) {
-    const json& e = response.at("error");
-    throw Error(e.value("code", code::internal_error), e.value("message", std::string("error")),
-                e.value("data", json()));
-  }
+  if (response.contains("error")) throw error_from(response.at("error"));
   return response.value("result", json());
 }
 

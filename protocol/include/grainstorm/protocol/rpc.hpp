@@ -2,6 +2,7 @@
 // The error codes are the spec's plus the server range -32000..-32099 (docs/server.md lists them).
 #pragma once
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -41,14 +42,23 @@ class Error : public std::runtime_error {
   nlohmann::json data_;
 };
 
+// Every error is built here or by Error's constructor, so that one code reads the same everywhere.
+// An error with its code's standard message; `data` null for none.
+Error standard_error(int code, nlohmann::json data = nullptr);
 // -32602 with the JSON pointer (into params) of the offending value and why it is wrong.
 Error invalid_params(const std::string& path, const std::string& reason);
+// -32004 with why and the limit that was reached.
+Error limit_exceeded(const std::string& reason, std::int64_t limit);
 
 nlohmann::json request(const nlohmann::json& id, const std::string& method,
                        nlohmann::json params = nlohmann::json::object());
 nlohmann::json notification(const std::string& method, nlohmann::json params);
 nlohmann::json result_response(const nlohmann::json& id, nlohmann::json result);
 nlohmann::json error_response(const nlohmann::json& id, const Error& error);
+// The "error" member of a response, {code, message, data?}; a notification may carry one too.
+nlohmann::json error_object(const Error& error);
+// The Error an error object describes, as a client reads it.
+Error error_from(const nlohmann::json& error_object);
 
 // A response as a client sees it: throws Error when it carries one, else returns its result.
 nlohmann::json result_or_throw(const nlohmann::json& response);
