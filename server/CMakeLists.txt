@@ -14,6 +14,7 @@ add_library(grainstorm_rpc STATIC
   job_runner.cpp
   job_store.cpp
   line_framer.cpp
+  message_line.cpp
   methods.cpp
   notifications.cpp
   options.cpp

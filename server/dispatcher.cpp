@@ -52,10 +52,6 @@ std::string request_problem(const json& message) {
 
 }  // namespace
 
-std::string encode(const json& message) {
-  return message.dump(-1, ' ', false, json::error_handler_t::replace);
-}
-
 void Dispatcher::add(std::string name, Method method, Writes writes) {
   methods_.insert_or_assign(std::move(name), Entry{std::move(method), writes == Writes::yes});
 }

@@ -11,6 +11,7 @@
 #include <variant>
 
 #include "connection.hpp"
+#include "message_line.hpp"
 
 namespace grainstorm::server {
 
@@ -58,8 +59,5 @@ class Dispatcher {
   DispatchLimits limits_;
   std::map<std::string, Entry, std::less<>> methods_;
 };
-
-// A message as one line of text, invalid UTF-8 replaced, without its newline.
-std::string encode(const nlohmann::json& message);
 
 }  // namespace grainstorm::server

@@ -9,11 +9,9 @@
 #include <vector>
 
 #include "job.hpp"
+#include "message_line.hpp"
 
 namespace grainstorm::server {
-
-// One immutable, already-encoded NDJSON line, shared by every watcher it is sent to.
-using SharedLine = std::shared_ptr<const std::string>;
 
 // A watcher. Called on worker threads: implementations hand the work to their own executor and
 // return at once, so a slow watcher never holds up a simulation.

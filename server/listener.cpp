@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "grainstorm/protocol/rpc.hpp"
+#include "message_line.hpp"
 
 namespace grainstorm::server {
 namespace {
@@ -79,8 +80,7 @@ void Listener::reject(tcp::socket socket) {
       rpc::standard_error(rpc::code::limit_exceeded,
                           {{"reason", "the server accepts at most " +
                                           std::to_string(max_connections_) + " connections"}});
-  auto line =
-      std::make_shared<const std::string>(rpc::error_response(nullptr, error).dump() + "\n");
+  const SharedLine line = encode_line(rpc::error_response(nullptr, error));
   auto shared = std::make_shared<tcp::socket>(std::move(socket));
   asio::async_write(*shared, asio::buffer(*line),
                     [shared, line](const boost::system::error_code&, std::size_t) {

@@ -4,36 +4,29 @@
 #include <utility>
 
 #include "grainstorm/protocol/rpc.hpp"
+#include "message_line.hpp"
 
 namespace grainstorm::server {
-namespace {
 
 using nlohmann::json;
 
-SharedLine line_of(const json& message) {
-  return std::make_shared<const std::string>(
-      message.dump(-1, ' ', false, json::error_handler_t::replace) + "\n");
-}
-
-}  // namespace
-
 SharedLine frame_line(const std::string& job_id, std::string_view frame_json) {
   std::string line = R"({"jsonrpc":"2.0","method":"job.frame","params":{"id":)";
-  line += json(job_id).dump();
+  line += encode(job_id);
   line += R"(,"frame":)";
   line += frame_json;
-  line += "}}\n";
-  return std::make_shared<const std::string>(std::move(line));
+  line += "}}";
+  return shared_line(std::move(line));
 }
 
 SharedLine state_line(const std::string& job_id, JobState state, const std::string& error) {
   json params{{"id", job_id}, {"state", to_string(state)}};
   if (!error.empty()) params["error"] = error;
-  return line_of(protocol::rpc::notification("job.state", std::move(params)));
+  return encode_line(protocol::rpc::notification("job.state", std::move(params)));
 }
 
 SharedLine paused_line(const std::string& job_id, JobState state, const std::string& reason) {
-  return line_of(protocol::rpc::notification(
+  return encode_line(protocol::rpc::notification(
       "job.state", {{"id", job_id}, {"state", to_string(state)}, {"paused", reason}}));
 }
 
@@ -42,12 +35,12 @@ SharedLine watch_error_line(const std::string& job_id, std::int64_t from_seq,
   namespace rpc = protocol::rpc;
   const auto error = rpc::standard_error(rpc::code::internal_error,
                                          json{{"reason", reason}, {"from_seq", from_seq}});
-  return line_of(
+  return encode_line(
       rpc::notification("job.error", {{"id", job_id}, {"error", rpc::error_object(error)}}));
 }
 
 SharedLine gap_line(const std::string& job_id, std::int64_t from_seq, std::int64_t to_seq) {
-  return line_of(protocol::rpc::notification(
+  return encode_line(protocol::rpc::notification(
       "job.gap", {{"id", job_id}, {"from_seq", from_seq}, {"to_seq", to_seq}}));
 }
 

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "grainstorm/protocol/rpc.hpp"
+#include "message_line.hpp"
 #include "notifications.hpp"
 
 namespace grainstorm::server {
@@ -26,14 +27,9 @@ constexpr std::size_t kRequestOverhead = 64;
 // Lines longer than this go to the bulk lane.
 constexpr std::size_t kBulkLineBytes = 64 * 1024;
 
-SharedLine line_of(std::string text) {
-  text += '\n';
-  return std::make_shared<const std::string>(std::move(text));
-}
-
 SharedLine limit_line(const std::string& reason, std::size_t limit) {
   const auto error = rpc::limit_exceeded(reason, static_cast<std::int64_t>(limit));
-  return line_of(encode(rpc::error_response(nullptr, error)));
+  return encode_line(rpc::error_response(nullptr, error));
 }
 
 }  // namespace
@@ -222,7 +218,7 @@ void Session::answered(std::optional<std::string> answer, Call& call) {
 void Session::on_answer(std::optional<std::string> answer, std::vector<WatchStart> starts) {
   busy_ = false;
   if (closed_) return;
-  if (answer) send(line_of(std::move(*answer)));
+  if (answer) send(shared_line(std::move(*answer)));
   for (WatchStart& start : starts) start_watch(std::move(start));
   last_activity_ = Clock::now();
   pump();

@@ -2,6 +2,7 @@
 # driven over TCP (the tsan preset runs these).
 add_executable(server_unit_tests
   line_framer_test.cpp
+  message_line_test.cpp
   dispatcher_test.cpp
   job_queue_test.cpp
   job_store_test.cpp
