@@ -16,6 +16,8 @@ json about_id(const JobError& e) {
 
 }  // namespace
 
+// Shutting down and id conflict keep the messages clients have always read, not their codes'
+// standard ones.
 rpc::Error rpc_error(const JobError& e) {
   switch (e.kind()) {
     case Kind::shutting_down:
@@ -42,6 +44,7 @@ rpc::Error rpc_error(const JobError& e) {
     case Kind::store_unwritable:
       return rpc::standard_error(rpc::code::store_unavailable, json{{"reason", e.reason()}});
   }
+  // Not reached for any kind: -Wswitch (an error here) catches a kind without its case.
   return rpc::standard_error(rpc::code::internal_error, json{{"reason", e.reason()}});
 }
 
