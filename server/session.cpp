@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "grainstorm/protocol/rpc.hpp"
+#include "message_line.hpp"
 #include "notifications.hpp"
 
 namespace grainstorm::server {
@@ -26,15 +27,9 @@ constexpr std::size_t kRequestOverhead = 64;
 // Lines longer than this go to the bulk lane.
 constexpr std::size_t kBulkLineBytes = 64 * 1024;
 
-SharedLine line_of(std::string text) {
-  text += '\n';
-  return std::make_shared<const std::string>(std::move(text));
-}
-
 SharedLine limit_line(const std::string& reason, std::size_t limit) {
-  const rpc::Error error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
-                         json{{"reason", reason}, {"limit", limit}});
-  return line_of(encode(rpc::error_response(nullptr, error)));
+  const auto error = rpc::limit_exceeded(reason, static_cast<std::int64_t>(limit));
+  return encode_line(rpc::error_response(nullptr, error));
 }
 
 }  // namespace
@@ -49,10 +44,9 @@ class Session::Call final : public Connection {
 
   void watch(const std::string& job_id, std::int64_t from_seq) override {
     if (!watching_.contains(job_id) && watching_.size() >= max_watches_) {
-      throw rpc::Error(rpc::code::limit_exceeded, rpc::message_for(rpc::code::limit_exceeded),
-                       json{{"reason", "a connection may watch at most " +
-                                           std::to_string(max_watches_) + " jobs"},
-                            {"limit", max_watches_}});
+      throw rpc::limit_exceeded(
+          "a connection may watch at most " + std::to_string(max_watches_) + " jobs",
+          static_cast<std::int64_t>(max_watches_));
     }
     watching_.insert(job_id);
     // Read here, so that a store that cannot be read fails this request (-32603).
@@ -208,8 +202,7 @@ void Session::respond(const json& message, Call& call) {
     answer = dispatcher_.handle(message, call);
   } catch (const std::exception& e) {  // the dispatcher answers a method's own exceptions
     spdlog::error("request failed: {}", e.what());
-    const rpc::Error error(rpc::code::internal_error, rpc::message_for(rpc::code::internal_error),
-                           json{{"reason", e.what()}});
+    const auto error = rpc::standard_error(rpc::code::internal_error, json{{"reason", e.what()}});
     answer = encode(rpc::error_response(nullptr, error));
   }
   answered(std::move(answer), call);
@@ -225,7 +218,7 @@ void Session::answered(std::optional<std::string> answer, Call& call) {
 void Session::on_answer(std::optional<std::string> answer, std::vector<WatchStart> starts) {
   busy_ = false;
   if (closed_) return;
-  if (answer) send(line_of(std::move(*answer)));
+  if (answer) send(shared_line(std::move(*answer)));
   for (WatchStart& start : starts) start_watch(std::move(start));
   last_activity_ = Clock::now();
   pump();
