@@ -16,7 +16,7 @@ import sys
 import numpy as np
 
 from common import (RANDOM_CLOSE, RANDOM_LOOSE, by_group, find_fit, fits, metric, on_plateau,
-                    peak_of, points, usable)
+                    peak_of, points, usable, vertex)
 from reference_qstar import reference
 
 
@@ -73,14 +73,6 @@ def peak_text(fit):
     if not fit["peak"] or fit["peak"] > top:
         return f"none within L <= {top:g}"
     return f"{fit['peak']:.2f} ± {fit['peak_stderr']:.2g}"
-
-
-def vertex(pts, k):
-    """The vertex of the parabola through the maximum and its neighbours, in layers."""
-    layers = [p["at"]["layers"] for p in pts[k - 1 : k + 2]]
-    values = [metric(p, "mean_abs_charge")[0] for p in pts[k - 1 : k + 2]]
-    a, b, _ = np.polyfit(layers, values, 2)
-    return -b / (2 * a) if a < 0 else layers[1]
 
 
 def judged_at(qref, per_q):

@@ -71,6 +71,14 @@ def peak_of(pts, name):
             "all_layers": layers, "k": k}
 
 
+def vertex(pts, k):
+    """The vertex of the parabola through the maximum and its neighbours, in layers."""
+    layers = [p["at"]["layers"] for p in pts[k - 1 : k + 2]]
+    values = [metric(p, "mean_abs_charge")[0] for p in pts[k - 1 : k + 2]]
+    a, b, _ = np.polyfit(layers, values, 2)
+    return -b / (2 * a) if a < 0 else layers[1]
+
+
 def series(pts, name):
     layers = np.array([p["at"]["layers"] for p in pts])
     mean, se = np.array([metric(p, name) for p in pts]).T
