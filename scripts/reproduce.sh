@@ -3,7 +3,7 @@
 # in docs/figures and the claim table docs/figures/claims.md.
 #
 #   scripts/reproduce.sh            default resolution (2 seeds, 11 depths, 8 fields; under 30 min on 2 cores)
-#   scripts/reproduce.sh --full     3 seeds, 11 depths, 9 fields, a 1e6-step cap (about 4 h on 2 cores)
+#   scripts/reproduce.sh --full     3 seeds, 11 depths, 9 fields, a 1e6-step cap (1-2 h on 2 cores)
 #   options: --out DIR (default out/reproduce), --figures DIR (default docs/figures), --jobs N,
 #            --bin PATH (an existing grainstorm binary: skip the build),
 #            --figures-only (redraw from the sweeps already in --out)
