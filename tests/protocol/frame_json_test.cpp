@@ -1,10 +1,11 @@
 // Frames and summaries: nested keys as in interfaces.md, effect keys only when simulated.
 #include "grainstorm/protocol/frame_json.hpp"
-#include "grainstorm/protocol/frame_read.hpp"
 
 #include <gtest/gtest.h>
 
 #include <limits>
+
+#include "grainstorm/protocol/frame_read.hpp"
 
 namespace grainstorm::protocol {
 namespace {

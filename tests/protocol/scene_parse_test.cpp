@@ -157,8 +157,9 @@ TEST(SceneParse, UntilPlateauIsChecked) {
                   "/run/until/plateau/warmup_fraction", "must be in [0, 1)");
   expect_rejected(with("/run/until/plateau/min_frames", 9), "/run/until/plateau/min_frames",
                   "must be >= 10");
-  expect_rejected(with("/run/until/plateau/metric", "energy"), "/run/until/plateau/metric",
-                  R"(must be one of "mean_abs_charge", "levitated", "bed_height", "kinetic_energy")");
+  expect_rejected(
+      with("/run/until/plateau/metric", "energy"), "/run/until/plateau/metric",
+      R"(must be one of "mean_abs_charge", "levitated", "bed_height", "kinetic_energy")");
   expect_rejected(with("/run/until/forever", json::object()), "/run/until/forever", "unknown key");
   // The default metric needs charge to measure.
   expect_rejected(with("/run/until/plateau", json::object()), "/run/until/plateau/metric",
