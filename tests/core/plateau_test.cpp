@@ -73,8 +73,7 @@ Frame frame_at(std::int64_t step, double mean_abs) {
 std::int64_t plateau_frame(const Plateau& rule, double tau, std::int64_t frames) {
   PlateauWatch watch(rule, 0);
   for (std::int64_t k = 1; k <= frames; ++k) {
-    if (watch.add(frame_at(k, 100.0 * (1.0 - std::exp(-static_cast<double>(k) / tau)))))
-      return k;
+    if (watch.add(frame_at(k, 100.0 * (1.0 - std::exp(-static_cast<double>(k) / tau))))) return k;
   }
   return -1;
 }
