@@ -85,24 +85,32 @@ def judged_at(qref, per_q):
     return (True if ref else ("partial" if holds else False)), rows
 
 
+def c3_fields(qmap):
+    """Per Q* of the paper's model: the points used, the peak of |Q| over L (with its parabola
+    vertex when interior) and the Eq. 3 fits with eps free and held."""
+    all_fits = fits(qmap)
+    for key, pts in model_groups(qmap):
+        kept, _ = usable(pts)
+        pk = peak_of(kept, "mean_abs_charge")
+        yield {"key": key, "pts": pts, "kept": kept, "peak": pk,
+               "vertex": vertex(kept, pk["k"]) if pk["interior"] else None,
+               "fit": find_fit(all_fits, key, "mean_abs_charge"),
+               "fit7": find_fit(all_fits, key, "mean_abs_charge", fit_eps=False)}
+
+
 def c3(qmap, qref):
     per_q = []
-    all_fits = fits(qmap)
     peaks = []
-    for key, pts in model_groups(qmap):
-        kept, left = usable(pts)
-        pk = peak_of(kept, "mean_abs_charge")
+    for f in c3_fields(qmap):
+        key, kept, pk, fit, fit7 = f["key"], f["kept"], f["peak"], f["fit"], f["fit7"]
         text = (f"max |Q| = {pm(pk['mean'], pk['stderr'])} at L = {pk['layers']:g} "
                 f"(|Q| at L = {kept[0]['at']['layers']:g}: {pm(*metric(kept[0], 'mean_abs_charge'))}, "
                 f"at L = {kept[-1]['at']['layers']:g}: {pm(*metric(kept[-1], 'mean_abs_charge'))})")
         if pk["interior"]:
-            v = vertex(kept, pk["k"])
-            peaks.append((key[0], pk["layers"], v))
-            text += f"; interior peak, parabola vertex L = {v:.1f}"
+            peaks.append((key[0], pk["layers"], f["vertex"]))
+            text += f"; interior peak, parabola vertex L = {f['vertex']:.1f}"
         else:
             text += "; no interior peak"
-        fit = find_fit(all_fits, key, "mean_abs_charge")
-        fit7 = find_fit(all_fits, key, "mean_abs_charge", fit_eps=False)
         if fit:
             text += (f"; Eq. 3 fit: ε = {pm(fit['eps']['value'], fit['eps']['stderr'])}, "
                      f"β = {pm(fit['beta']['value'], fit['beta']['stderr'])}, peak L = {peak_text(fit)}, "
@@ -120,22 +128,18 @@ def c3(qmap, qref):
 
 def c3_table(qmap):
     """One row per Q*: the peak of |Q| over L and the Eq. 3 fits, on the points used."""
-    all_fits = fits(qmap)
     lines = ["| Q* | points used | max \\|Q\\| at L (vertex) | \\|Q\\| at the ends | interior peak "
              "| Eq. 3, ε free: ε, β, peak L, χ²/dof | ε = 0.7: χ²/dof |", "|" + "---|" * 7]
-    for key, pts in model_groups(qmap):
-        kept, _ = usable(pts)
-        pk = peak_of(kept, "mean_abs_charge")
-        where = f"{pk['layers']:g}" + (f" ({vertex(kept, pk['k']):.1f})" if pk["interior"] else "")
+    for f in c3_fields(qmap):
+        kept, pk, fit, fit7 = f["kept"], f["peak"], f["fit"], f["fit7"]
+        where = f"{pk['layers']:g}" + (f" ({f['vertex']:.1f})" if pk["interior"] else "")
         ends = " / ".join(pm(*metric(p, "mean_abs_charge")) for p in (kept[0], kept[-1]))
-        fit = find_fit(all_fits, key, "mean_abs_charge")
-        fit7 = find_fit(all_fits, key, "mean_abs_charge", fit_eps=False)
         free = (f"{pm(fit['eps']['value'], fit['eps']['stderr'])}, "
                 f"{pm(fit['beta']['value'], fit['beta']['stderr'])}, {peak_text(fit)}, "
                 f"{fit['chi2_per_dof']:.3g}") if fit else "-"
         held = f"{fit7['chi2_per_dof']:.3g}" if fit7 else "-"
-        lines.append(f"| {key[0]:g} | {len(kept)} of {len(pts)} | {pm(pk['mean'], pk['stderr'])} at {where} "
-                     f"| {ends} | {'yes' if pk['interior'] else 'no'} | {free} | {held} |")
+        lines.append(f"| {f['key'][0]:g} | {len(kept)} of {len(f['pts'])} | {pm(pk['mean'], pk['stderr'])} "
+                     f"at {where} | {ends} | {'yes' if pk['interior'] else 'no'} | {free} | {held} |")
     return lines
 
 
