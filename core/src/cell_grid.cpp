@@ -185,4 +185,16 @@ void CellGrid::tabulate_stencils() {
   }
 }
 
+void CellGrid::save(StateWriter& out) const {
+  out.put(ncx_, ncy_, ncz_, wx_, wy_, wz_, bottom_, first_slot_, cell_of_slot_);
+}
+
+void CellGrid::load(StateReader& in) {
+  in.get(ncx_, ncy_, ncz_, wx_, wy_, wz_, bottom_, first_slot_, cell_of_slot_);
+  const bool shaped = ncx_ > 0 && ncy_ > 0 && ncz_ > 0 &&
+                      first_slot_.size() == static_cast<std::size_t>(ncx_) * ncy_ * ncz_ + 1;
+  if (!shaped) throw CheckpointError("checkpoint's cell grid is inconsistent");
+  tabulate_stencils();
+}
+
 }  // namespace grainstorm

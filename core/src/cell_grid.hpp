@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "grain_state.hpp"
+#include "state_io.hpp"
 #include "thread_team.hpp"
 
 namespace grainstorm {
@@ -34,6 +35,10 @@ class CellGrid {
   // Wraps the positions (if periodic), sizes the grid to the grains and reorders them into cell
   // order; the stencils are tabulated anew when the grid's shape changes.
   void sort(GrainState& g, ThreadTeam& team);
+
+  // The grid as the last sort left it (the stray search reads it until the next one).
+  void save(StateWriter& out) const;
+  void load(StateReader& in);
 
   std::int64_t first_slot(std::int64_t cell) const { return first_slot_[cell]; }
   std::int64_t cell_of(std::int64_t slot) const { return cell_of_slot_[slot]; }

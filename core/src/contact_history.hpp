@@ -14,6 +14,7 @@
 
 #include "grain_state.hpp"
 #include "pair_list.hpp"
+#include "state_io.hpp"
 #include "thread_team.hpp"
 
 namespace grainstorm {
@@ -32,6 +33,9 @@ class ContactHistory {
   // At the end of a build, the ids of slots [begin, end) (after resize_ids to the active count).
   void resize_ids(std::int64_t active) { id_at_build_.resize(static_cast<std::size_t>(active)); }
   void remember_ids(const GrainState& g, std::int64_t begin, std::int64_t end);
+  // The ids at the last build (the rest is rebuilt at every build).
+  void save(StateWriter& out) const { out.put(id_at_build_); }
+  void load(StateReader& in) { in.get(id_at_build_); }
 
  private:
   struct Touching {  // a contact of the last list, by grain id

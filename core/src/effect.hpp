@@ -25,6 +25,10 @@ class Effect {
   virtual void end_step(World&) {}
   // Energy stored by this effect; its row in the effect table says which kind (EffectStyle).
   virtual double potential_energy(const World&) const { return 0.0; }
+  // What the effect carries from step to step besides World (a checkpoint holds it); most
+  // effects carry nothing.
+  virtual void save(StateWriter&) const {}
+  virtual void load(StateReader&) {}
 };
 
 }  // namespace grainstorm

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "state_io.hpp"
 #include "thread_team.hpp"
 
 namespace grainstorm {
@@ -83,6 +84,30 @@ struct GrainState {
                       });
   }
 
+  // Every array, forces included (the next step's first half kick uses them).
+  void save(StateWriter& out) const {
+    for (const auto* v : reals(*this)) out.put(*v);
+    out.put(id, top, bottom, active);
+  }
+  // Refuses a state of another shape (grain count, charged or not, which optional arrays).
+  void load(StateReader& in) {
+    GrainState loaded;
+    for (auto* v : reals(loaded)) in.get(*v);
+    in.get(loaded.id, loaded.top, loaded.bottom, loaded.active);
+    const auto shape = [](const GrainState& s) {
+      std::vector<std::size_t> sizes;
+      for (const auto* v : reals(s)) sizes.push_back(v->size());
+      for (const std::size_t n : {s.id.size(), s.top.size(), s.bottom.size()}) sizes.push_back(n);
+      return sizes;
+    };
+    if (shape(loaded) != shape(*this) || loaded.active < 0 || loaded.active > size())
+      throw CheckpointError("checkpoint's grains do not fit the scene");
+    for (const std::uint32_t k : loaded.id) {
+      if (k >= id.size()) throw CheckpointError("checkpoint's grains do not fit the scene");
+    }
+    std::swap(*this, loaded);
+  }
+
   void swap_slots(std::int64_t a, std::int64_t b) {
     for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &fx, &fy, &fz, &radius, &mass, &inv_mass}) {
       std::swap((*v)[a], (*v)[b]);
@@ -96,6 +121,15 @@ struct GrainState {
   }
 
  private:
+  // Every per-grain array of doubles, const or not with `s`.
+  template <class Self>
+  static auto reals(Self& s) -> std::vector<decltype(&s.x)> {
+    decltype(reals(s)) out{&s.x,  &s.y,  &s.z,      &s.vx,   &s.vy,       &s.vz,     &s.fx,
+                           &s.fy, &s.fz, &s.radius, &s.mass, &s.inv_mass, &s.grow_to};
+    for (auto& h : s.wall_history) out.push_back(&h);
+    return out;
+  }
+
   // The optional per-grain arrays (wall histories, grow_to) that are allocated.
   std::vector<std::vector<double>*> optional_arrays() {
     std::vector<std::vector<double>*> out;

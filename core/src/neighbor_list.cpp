@@ -32,4 +32,23 @@ void NeighborList::rebuild(GrainState& g, ThreadTeam& team) {
   ++builds_;
 }
 
+void NeighborList::save(StateWriter& out) const {
+  out.put(list_.first, list_.partner, list_.image, list_.history, builds_);
+  grid_.save(out);
+  history_.save(out);
+  strays_.save(out);
+}
+
+void NeighborList::load(StateReader& in) {
+  in.get(list_.first, list_.partner, list_.image, list_.history, builds_);
+  const bool consistent = list_.partner.size() == list_.image.size() &&
+                          list_.partner.size() == list_.history.size() &&
+                          (list_.first.empty() ||
+                           list_.first.back() == static_cast<std::int64_t>(list_.partner.size()));
+  if (!consistent) throw CheckpointError("checkpoint's neighbour list is inconsistent");
+  grid_.load(in);
+  history_.load(in);
+  strays_.load(in);
+}
+
 }  // namespace grainstorm

@@ -40,6 +40,10 @@ class NeighborList {
   // carries the contact history over by grain id (the stray contacts' too).
   void rebuild(GrainState& g, ThreadTeam& team);
 
+  // The list, the grid and the strays as they stand between two steps.
+  void save(StateWriter& out) const;
+  void load(StateReader& in);
+
   const PairList& list() const { return list_; }
   PairList& list() { return list_; }
   const std::vector<StrayContact>& stray_contacts() const { return strays_.contacts(); }

@@ -9,6 +9,7 @@
 #include "grainstorm/frame.hpp"
 #include "grainstorm/plateau.hpp"
 #include "grainstorm/scene.hpp"
+#include "state_io.hpp"
 
 namespace grainstorm {
 
@@ -23,6 +24,8 @@ class PlateauWatch {
   // The end of the warm-up at the last frame: the measured part is the frames after it.
   std::int64_t measured_from() const { return measured_from_; }
   PlateauReport report(bool reached) const;
+  void save(StateWriter& out) const { out.put(measured_from_, steps_, values_, passing_since_); }
+  void load(StateReader& in) { in.get(measured_from_, steps_, values_, passing_since_); }
 
  private:
   double metric(const Frame& f) const;

@@ -3,6 +3,7 @@
 // using them would break "same scene and seed, same bits, on any machine".
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -36,6 +37,12 @@ class Rng {
     const double u1 = 1.0 - uniform();  // in (0, 1]: log is finite
     const double u2 = uniform();
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+
+  // The generator's whole state, for checkpoints.
+  std::array<std::uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  void restore(const std::array<std::uint64_t, 4>& state) {
+    for (int k = 0; k < 4; ++k) s_[k] = state[k];
   }
 
  private:

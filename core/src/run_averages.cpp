@@ -62,4 +62,18 @@ void RunAverages::fill(Summary& s, std::int64_t from) const {
   for (const auto& series : phi_) s.phi.push_back(series.after(from));
 }
 
+void RunAverages::save(StateWriter& out) const {
+  out.put(static_cast<std::uint64_t>(phi_.size()));
+  for (const Series* s : {&mean_abs_charge_, &mean_charge_, &levitated_, &collision_rate_})
+    out.put(s->steps, s->values);
+  for (const Series& s : phi_) out.put(s.steps, s.values);
+}
+
+void RunAverages::load(StateReader& in) {
+  phi_.resize(in.length(2 * sizeof(std::uint64_t)));
+  for (Series* s : {&mean_abs_charge_, &mean_charge_, &levitated_, &collision_rate_})
+    in.get(s->steps, s->values);
+  for (Series& s : phi_) in.get(s.steps, s.values);
+}
+
 }  // namespace grainstorm

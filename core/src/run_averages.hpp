@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "grainstorm/frame.hpp"
+#include "state_io.hpp"
 
 namespace grainstorm {
 
@@ -18,6 +19,8 @@ class RunAverages {
   void fill(Summary& summary, std::int64_t from) const;
 
   static Estimate estimate(std::span<const double> samples);
+  void save(StateWriter& out) const;
+  void load(StateReader& in);
   static constexpr int kBatches = 10;
 
  private:

@@ -5,13 +5,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "checkpoint_format.hpp"
 #include "effect_registry.hpp"
 #include "forces.hpp"
 #include "frame_meter.hpp"
 #include "initial_state.hpp"
 #include "pair_forces.hpp"
-#include "plateau_watch.hpp"
-#include "run_averages.hpp"
+#include "run_state.hpp"
 #include "stability_guard.hpp"
 #include "verlet.hpp"
 
@@ -83,6 +83,46 @@ struct Simulation::Impl {
     kick_pending = false;
   }
 
+  RunState& run_state() {
+    if (!run) {
+      Frame start = measure_frame(world, -1);
+      world.max_overlap = start.max_overlap;  // measuring must not reset the window
+      run.emplace(scene, world.step, std::move(start));
+    }
+    return *run;
+  }
+
+  // The body of a checkpoint: each part in turn, the effects by name so that a checkpoint of
+  // other effects is refused even where the fingerprints collide.
+  std::string save() const {
+    StateWriter out;
+    world.save(out);
+    out.put(static_cast<std::uint64_t>(effects.size()));
+    for (const auto& e : effects) {
+      out.put(e.name);
+      e.effect->save(out);
+    }
+    out.put(next_seq, kick_pending, run.has_value());
+    if (run) run->save(out);
+    return out.take();
+  }
+
+  void load(std::string_view body) {
+    StateReader in(body);
+    world.load(in);
+    if (in.length(1) != effects.size()) throw CheckpointError("checkpoint has other effects");
+    for (auto& e : effects) {
+      std::string name;
+      in.get(name);
+      if (name != e.name) throw CheckpointError("checkpoint has other effects");
+      e.effect->load(in);
+    }
+    bool running = false;
+    in.get(next_seq, kick_pending, running);
+    if (running) run_state().load(in);
+    if (in.left() != 0) throw CheckpointError("checkpoint's state is longer than the scene's");
+  }
+
   Scene scene;
   World world;
   std::unique_ptr<PairForces> pairs;
@@ -90,9 +130,29 @@ struct Simulation::Impl {
   std::int64_t next_seq = 0;
   bool kick_pending = false;            // the last step's closing half kick is not applied yet
   std::optional<StabilityGuard> guard;  // needs the placed grains
+  std::optional<RunState> run;          // from the first run()
 };
 
 Simulation::Simulation(const Scene& scene) : impl_(std::make_unique<Impl>(scene)) {}
+
+// The scene is built as for a fresh run, which sets up everything a checkpoint does not hold
+// (the stability guard's bounds, the effects, the team), and then takes the checkpoint's state.
+Simulation::Simulation(const Scene& scene, std::string_view checkpoint) {
+  const CheckpointInfo info = inspect_checkpoint(checkpoint);
+  if (info.scene_fingerprint != scene_fingerprint(scene))
+    throw CheckpointError("checkpoint is of another scene (only run.steps may differ)");
+  if (info.step > scene.run.steps)
+    throw CheckpointError("checkpoint is at step " + std::to_string(info.step) +
+                          ", beyond run.steps " + std::to_string(scene.run.steps));
+  impl_ = std::make_unique<Impl>(scene);
+  impl_->load(checkpoint_body(checkpoint));
+}
+
+std::string Simulation::checkpoint() const {
+  const Impl& m = *impl_;
+  return seal_checkpoint({kCheckpointVersion, scene_fingerprint(m.scene), m.world.step, m.next_seq},
+                         m.save());
+}
 Simulation::~Simulation() = default;
 
 void Simulation::advance(std::int64_t steps) {
@@ -110,15 +170,10 @@ Frame Simulation::frame() {
 Summary Simulation::run(Observer& observer) {
   const Scene& s = impl_->scene;
   const auto started = std::chrono::steady_clock::now();
-  const std::int64_t first_step = step();
-  RunAverages averages;
-  std::optional<PlateauWatch> watch;
-  if (s.run.until_plateau) watch.emplace(*s.run.until_plateau, s.run.warmup_steps);
-  bool on_plateau = false;
+  RunState& r = impl_->run_state();
   Summary summary;
-  Frame previous = measure_frame(impl_->world, -1);
-  impl_->world.max_overlap = previous.max_overlap;  // measuring must not reset the window
-  while (step() < s.run.steps) {
+  while (step() < s.run.steps && !r.on_plateau) {
+    observer.at_step(*this);
     if (observer.should_stop()) {
       summary.stopped = true;
       impl_->settle();
@@ -129,15 +184,13 @@ Summary Simulation::run(Observer& observer) {
     impl_->step_once(!frame_due);
     if (!frame_due) continue;
     Frame f = frame();
-    if (f.step > s.run.warmup_steps) averages.add(f, previous);
-    if (watch) on_plateau = watch->add(f);
     observer.on_frame(f);
-    previous = std::move(f);
-    if (on_plateau) break;
+    r.add(std::move(f), s.run.warmup_steps);
   }
-  const double wall =
+  r.wall_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  summary.steps = step() - first_step;
+  const double wall = r.wall_seconds;
+  summary.steps = step() - r.first_step;
   summary.time = time();
   summary.wall_seconds = wall;
   const double grain_steps = static_cast<double>(impl_->world.grains.size() * summary.steps);
@@ -146,10 +199,10 @@ Summary Simulation::run(Observer& observer) {
       s.contact.model == ContactModel::walton_braun ? "walton-braun" : "spring-dashpot";
   summary.effects = active_effects(s);
   summary.frames = impl_->next_seq;
-  summary.last = previous;
-  summary.measured_from = watch ? watch->measured_from() : s.run.warmup_steps;
-  if (watch) summary.plateau = watch->report(on_plateau);
-  averages.fill(summary, summary.measured_from);
+  summary.last = r.previous;
+  summary.measured_from = r.watch ? r.watch->measured_from() : s.run.warmup_steps;
+  if (r.watch) summary.plateau = r.watch->report(r.on_plateau);
+  r.averages.fill(summary, summary.measured_from);
   return summary;
 }
 

@@ -237,4 +237,21 @@ bool StraySearch::listed(std::uint32_t a, std::uint32_t b, double shift_x, doubl
   return false;
 }
 
+void StraySearch::save(StateWriter& out) const {
+  out.put(build_, built_x_, built_y_, built_z_, contacts_, watch_of_, watches_used_);
+  for (std::size_t k = 0; k < watches_used_; ++k) {
+    const Watch& w = watches_[k];
+    out.put(w.x, w.y, w.z, w.fresh_after, w.near);
+  }
+}
+
+void StraySearch::load(StateReader& in) {
+  in.get(build_, built_x_, built_y_, built_z_, contacts_, watch_of_, watches_used_);
+  if (watches_used_ > in.left()) throw CheckpointError("checkpoint is truncated");
+  watches_.resize(watches_used_);
+  for (Watch& w : watches_) in.get(w.x, w.y, w.z, w.fresh_after, w.near);
+  const bool consistent = built_y_.size() == built_x_.size() && built_z_.size() == built_x_.size();
+  if (!consistent) throw CheckpointError("checkpoint's stray search is inconsistent");
+}
+
 }  // namespace grainstorm

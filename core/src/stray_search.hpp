@@ -18,6 +18,7 @@
 #include "cell_grid.hpp"
 #include "grain_state.hpp"
 #include "pair_list.hpp"
+#include "state_io.hpp"
 #include "thread_team.hpp"
 
 namespace grainstorm {
@@ -40,6 +41,10 @@ class StraySearch {
   // At the end of a build, the positions of slots [begin, end) (after resize to the active count).
   void resize(std::int64_t active);
   void remember(const GrainState& g, std::int64_t begin, std::int64_t end);
+
+  // The positions at the build, the contacts of the last step (their history) and the watches.
+  void save(StateWriter& out) const;
+  void load(StateReader& in);
 
   const std::vector<StrayContact>& contacts() const { return contacts_; }
   std::vector<StrayContact>& contacts() { return contacts_; }

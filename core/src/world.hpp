@@ -41,6 +41,20 @@ struct World {
   double max_overlap = 0.0;  // since the last frame
   bool rebuild_needed = true;
   std::vector<std::int32_t> contacts;  // grain-grain contacts per slot, when an effect needs them
+
+  // Everything above that changes as the run goes on, the grains and the neighbour list included.
+  void save(StateWriter& out) const {
+    out.put(rng.state(), time, step, counters, ledger, max_overlap, rebuild_needed, contacts);
+    grains.save(out);
+    neighbors.save(out);
+  }
+  void load(StateReader& in) {
+    std::array<std::uint64_t, 4> rng_state{};
+    in.get(rng_state, time, step, counters, ledger, max_overlap, rebuild_needed, contacts);
+    rng.restore(rng_state);
+    grains.load(in);
+    neighbors.load(in);
+  }
 };
 
 // Fresh-grain diameters: uniform in [1 - p, 1 + p].

@@ -11,9 +11,10 @@ add_executable(core_unit_tests
   rng_test.cpp contact_law_test.cpp neighbor_list_test.cpp charge_rule_test.cpp
   added_effect_test.cpp
   frame_meter_test.cpp run_averages_test.cpp composition_test.cpp effects_test.cpp plateau_test.cpp
-  scene_budget_test.cpp
+  scene_budget_test.cpp checkpoint_test.cpp
   periodic_seam_test.cpp removal_test.cpp)
-target_link_libraries(core_unit_tests PRIVATE core_test_support grainstorm_warnings)
+target_link_libraries(core_unit_tests PRIVATE core_test_support grainstorm_protocol
+                                              grainstorm_warnings)
 gtest_discover_tests(core_unit_tests PROPERTIES LABELS unit)
 
 # Acceptance runs of whole beds: Release only (seconds each there, minutes under sanitizers).

@@ -4,6 +4,10 @@
 //   MyObserver obs;                         // on_frame() every output.every steps
 //   grainstorm::Summary s = sim.run(obs);   // or sim.advance(n) and sim.frame() by hand
 //
+// sim.checkpoint() at any step boundary (from Observer::at_step inside run()) holds the whole
+// state; Simulation(scene, checkpoint) goes on from it, and its run() gives the frames and summary
+// of the run that never stopped, bit for bit (grainstorm/checkpoint.hpp).
+//
 // Same scene and seed give the same bits on one thread. Not thread-safe: one thread per Simulation.
 #pragma once
 
@@ -11,17 +15,24 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "grainstorm/checkpoint.hpp"
 #include "grainstorm/frame.hpp"
 #include "grainstorm/scene.hpp"
 
 namespace grainstorm {
 
+class Simulation;
+
 class Observer {
  public:
   virtual ~Observer() = default;
   virtual void on_frame(const Frame& frame) = 0;
+  // Called at every step boundary of run(), before should_stop(): the place to take a
+  // checkpoint() (the simulation is between two steps, with every frame due so far delivered).
+  virtual void at_step(const Simulation&) {}
   // Polled at every step boundary; returning true ends the run early (cancellation).
   virtual bool should_stop() { return false; }
 };
@@ -79,14 +90,22 @@ class Simulation {
   // Throws std::invalid_argument if check(scene) finds problems, SimulationFailure if the initial
   // state is already broken (e.g. coincident grains).
   explicit Simulation(const Scene& scene);
+  // Goes on from `checkpoint`, taken of this scene: every field but run.steps must be the
+  // checkpoint's, and run.steps at least its step (a longer one extends a finished run). Throws
+  // CheckpointError when the checkpoint is damaged, of another format version or another scene.
+  Simulation(const Scene& scene, std::string_view checkpoint);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  // Runs scene.run.steps steps, calling observer.on_frame every output.every steps (and at the
+  // Runs to scene.run.steps, calling observer.on_frame every output.every steps (and at the
   // end); stops early when observer.should_stop() returns true, or with run.until.plateau at the
-  // frame where the plateau is reached.
+  // frame where the plateau is reached. A second call (after a stop, or on a Simulation resumed
+  // from a checkpoint) goes on with the same run: the summary is of the whole run.
   Summary run(Observer& observer);
+
+  // The complete state at this step boundary, in the format of grainstorm/checkpoint.hpp.
+  std::string checkpoint() const;
 
   void advance(std::int64_t steps);
   Frame frame();  // measures the current state (resets the max_overlap window)

@@ -98,4 +98,14 @@ double EntryGrowth::deepest_overlap(const World& w, const Growing& k) const {
   return deepest;
 }
 
+void EntryGrowth::save(StateWriter& out) const {
+  out.put(static_cast<std::uint64_t>(growing_.size()));
+  for (const Growing& k : growing_) out.put(k.slot, k.near);
+}
+
+void EntryGrowth::load(StateReader& in) {
+  growing_.resize(in.length(sizeof(std::int64_t)));
+  for (Growing& k : growing_) in.get(k.slot, k.near);
+}
+
 }  // namespace grainstorm

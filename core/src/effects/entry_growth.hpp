@@ -28,6 +28,9 @@ class EntryGrowth {
   void refresh(World& w);
 
   bool idle() const { return growing_.empty(); }
+  // The growing grains and their near grains, in order.
+  void save(StateWriter& out) const;
+  void load(StateReader& in);
 
  private:
   struct Growing {

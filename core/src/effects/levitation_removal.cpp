@@ -37,6 +37,9 @@ class LevitationRemovalEffect final : public Effect {
 
   void after_rebuild(World& w) override { growth_.refresh(w); }
 
+  void save(StateWriter& out) const override { growth_.save(out); }
+  void load(StateReader& in) override { growth_.load(in); }
+
   void end_step(World& w) override {
     if (reentry_ == Reentry::immediate) {
       replace_at_once(w);

@@ -59,6 +59,13 @@ class PlaneWalls final : public Effect {
     }
   }
 
+  void save(StateWriter& out) const override {
+    for (const auto& near : near_) out.put(near);
+  }
+  void load(StateReader& in) override {
+    for (auto& near : near_) in.get(near);
+  }
+
   double potential_energy(const World& w) const override {
     const GrainState& g = w.grains;
     double e = 0.0;
