@@ -11,7 +11,7 @@ add_executable(grainstorm
   human_output.cpp
   progress_bar.cpp
   interrupt.cpp
-  run_files.cpp
+  run_files.cpp file_io.cpp
   sweep_command.cpp)
 # Asio's fences: see server/CMakeLists.txt.
 target_compile_options(grainstorm PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-tsan>)

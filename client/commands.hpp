@@ -16,6 +16,7 @@ inline constexpr int kExitInterrupted = 130;  // SIGINT, as a shell reports a si
 }
 
 void add_run_command(CLI::App& app);
+void add_resume_commands(CLI::App& app);  // resume and extend
 void add_validate_command(CLI::App& app);
 void add_accuracy_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);

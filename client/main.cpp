@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   CLI::App app{"grainstorm: DEM simulation of charged granular beds"};
   app.require_subcommand(1);
   client::add_run_command(app);
+  client::add_resume_commands(app);
   client::add_validate_command(app);
   client::add_accuracy_command(app);
   client::add_sweep_command(app);

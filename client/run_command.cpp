@@ -1,10 +1,14 @@
-// grainstorm run SCENE.json [--out DIR] [--json]: one scene, in-process, no daemon.
+// grainstorm run SCENE.json [--out DIR] [--json] [--checkpoint-every N|Ts]: one scene, in-process,
+// no daemon. grainstorm resume DIR and grainstorm extend DIR --steps M go on with a run written by
+// `run --out DIR --checkpoint-every ...` from its checkpoint.
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "commands.hpp"
+#include "file_io.hpp"
+#include "grainstorm/protocol/checkpoint_interval.hpp"
 #include "grainstorm/protocol/frame_json.hpp"
 #include "grainstorm/simulation.hpp"
 #include "human_output.hpp"
@@ -17,18 +21,23 @@ namespace grainstorm::client {
 
 namespace {
 
+using protocol::CheckpointInterval;
+
 struct RunOptions {
   std::string scene_file;
   std::string out_dir;
+  std::string checkpoint_every;
+  std::int64_t extra_steps = 0;  // extend
   bool json = false;
 };
 
-// Streams every frame to stdout (human or JSON lines) and to --out, and turns SIGINT into a stop at
-// the next step boundary.
+// Streams every frame to stdout (human or JSON lines) and to --out, writes the checkpoints that
+// are due, and turns SIGINT into a stop at the next step boundary.
 class RunObserver : public Observer {
  public:
-  RunObserver(const RunOptions& opts, const Scene& scene, RunFiles* files)
-      : json_(opts.json), files_(files), bar_(scene.run.steps) {}
+  RunObserver(const RunOptions& opts, const Scene& scene, RunFiles* files,
+              std::optional<CheckpointInterval> interval)
+      : json_(opts.json), files_(files), interval_(std::move(interval)), bar_(scene.run.steps) {}
 
   void on_frame(const Frame& frame) override {
     bar_.clear();
@@ -38,13 +47,23 @@ class RunObserver : public Observer {
     bar_.draw(frame.step);
   }
 
+  void at_step(const Simulation& sim) override {
+    if (interval_ && interval_->due(sim.step())) files_->write_checkpoint(sim.checkpoint());
+  }
+
   bool should_stop() override { return interrupt_.raised(); }
 
-  void finish() { bar_.clear(); }
+  // At the end, stopped or not: the checkpoint that `resume` or `extend` goes on from.
+  void finish(const Simulation& sim) {
+    bar_.clear();
+    if (interval_) files_->write_checkpoint(sim.checkpoint());
+  }
+  void abandon() { bar_.clear(); }
 
  private:
   bool json_;
   RunFiles* files_;
+  std::optional<CheckpointInterval> interval_;
   ProgressBar bar_;
   InterruptGuard interrupt_;
 };
@@ -59,25 +78,152 @@ void report(const RunOptions& opts, const Summary& summary, const Scene& scene) 
   if (summary.stopped) std::cerr << "grainstorm: interrupted at step " << summary.steps << '\n';
 }
 
-void run(const RunOptions& opts) {
-  const Scene scene = load_scene(opts.scene_file);
-  std::optional<RunFiles> files;
-  if (!opts.out_dir.empty()) files.emplace(opts.out_dir);
-  RunObserver observer(opts, scene, files ? &*files : nullptr);
+[[noreturn]] void refuse(const std::string& reason) {
+  std::cerr << "error: " << reason << '\n';
+  exit_with(kExitUsage);
+}
+
+// The interval a run directory was checkpointed at, in DIR/checkpointing.json, so that `resume`
+// and `extend` go on with it.
+std::filesystem::path interval_path(const std::filesystem::path& dir) {
+  return dir / "checkpointing.json";
+}
+void record_interval(const std::filesystem::path& dir, const CheckpointInterval& interval) {
+  write_file_atomically(interval_path(dir),
+                        nlohmann::json{{"every", interval.text()}}.dump() + "\n");
+}
+std::optional<CheckpointInterval> recorded_interval(const std::filesystem::path& dir) {
+  if (!std::filesystem::exists(interval_path(dir))) return std::nullopt;
+  const auto record = nlohmann::json::parse(read_file(interval_path(dir)), nullptr, false);
+  if (!record.is_object() || !record.contains("every") || !record["every"].is_string())
+    refuse(interval_path(dir).string() + " is not {\"every\": \"N\" or \"Ts\"}");
+  return CheckpointInterval::parse(record["every"].get<std::string>());
+}
+
+// --checkpoint-every's interval; a bad one is a usage error.
+CheckpointInterval parse_interval(const std::string& text) {
+  try {
+    return CheckpointInterval::parse(text);
+  } catch (const std::invalid_argument& e) {
+    refuse(std::string("--checkpoint-every: ") + e.what());
+  }
+}
+
+// Runs `simulation` to its end, writing frames, checkpoints and the summary.
+void execute(const RunOptions& opts, Simulation& simulation, const Scene& scene, RunFiles* files,
+             std::optional<CheckpointInterval> interval) {
+  RunObserver observer(opts, scene, files, std::move(interval));
   Summary summary;
   try {
-    Simulation simulation(scene);
     summary = simulation.run(observer);
   } catch (const SimulationFailure& e) {
     // The frames so far are on stdout and in --out; a failed run has no summary.
-    observer.finish();
+    observer.abandon();
     std::cerr << "error: " << e.what() << '\n';
     exit_with(kExitFailure);
   }
-  observer.finish();
+  observer.finish(simulation);
   if (files) files->write_summary(summary, scene);
   report(opts, summary, scene);
   if (summary.stopped) exit_with(kExitInterrupted);
+}
+
+void run(const RunOptions& opts) {
+  const Scene scene = load_scene(opts.scene_file);
+  std::optional<CheckpointInterval> interval;
+  if (!opts.checkpoint_every.empty()) {
+    if (opts.out_dir.empty()) refuse("--checkpoint-every needs --out DIR to write them to");
+    interval = parse_interval(opts.checkpoint_every);
+  }
+  std::optional<RunFiles> files;
+  if (!opts.out_dir.empty()) files.emplace(RunFiles::create(opts.out_dir, scene));
+  if (interval) record_interval(opts.out_dir, *interval);
+  Simulation simulation(scene);
+  execute(opts, simulation, scene, files ? &*files : nullptr, std::move(interval));
+}
+
+// The run directory's scene, checkpoint and summary (if it finished), checked.
+struct RunDirectory {
+  Scene scene;
+  std::string checkpoint;
+  CheckpointInfo info;
+  std::optional<nlohmann::json> summary;
+};
+
+RunDirectory open_run_directory(const std::filesystem::path& dir) {
+  RunDirectory d;
+  d.scene = load_scene((dir / "scene.json").string());
+  const auto checkpoint = RunFiles::checkpoint_path(dir);
+  if (!std::filesystem::exists(checkpoint))
+    refuse(checkpoint.string() + " does not exist (the run was made without --checkpoint-every)");
+  d.checkpoint = read_file(checkpoint);
+  try {
+    d.info = inspect_checkpoint(d.checkpoint);
+  } catch (const CheckpointError& e) {
+    refuse(checkpoint.string() + ": " + e.what());
+  }
+  if (std::filesystem::exists(dir / "summary.json")) {
+    d.summary = nlohmann::json::parse(read_file(dir / "summary.json"), nullptr, false);
+    if (d.summary->is_discarded()) d.summary.reset();
+  }
+  return d;
+}
+
+// Goes on from the directory's checkpoint under `scene`: nothing in the directory changes before
+// the checkpoint has been accepted.
+void go_on(const RunOptions& opts, const RunDirectory& d, const Scene& scene) {
+  std::optional<Simulation> simulation;
+  try {
+    simulation.emplace(scene, d.checkpoint);
+  } catch (const CheckpointError& e) {
+    refuse(RunFiles::checkpoint_path(opts.out_dir).string() + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    refuse(e.what());
+  }
+  std::optional<RunFiles> files;
+  try {
+    files.emplace(RunFiles::reopen(opts.out_dir, scene, d.info.frames));
+  } catch (const std::runtime_error& e) {
+    refuse(e.what());
+  }
+  std::optional<CheckpointInterval> interval = recorded_interval(opts.out_dir);
+  if (!opts.checkpoint_every.empty()) {
+    interval = parse_interval(opts.checkpoint_every);
+    record_interval(opts.out_dir, *interval);
+  }
+  if (!interval) interval = CheckpointInterval::parse(std::to_string(scene.output.every));
+  std::cerr << "grainstorm: " << opts.out_dir << ": going on from step " << d.info.step << " of "
+            << scene.run.steps << '\n';
+  execute(opts, *simulation, scene, &*files, std::move(interval));
+}
+
+bool finished(const RunDirectory& d) {
+  return d.summary && !d.summary->value("stopped", false);
+}
+
+void resume(const RunOptions& opts) {
+  const RunDirectory d = open_run_directory(opts.out_dir);
+  if (finished(d))
+    refuse(opts.out_dir + ": the run is finished; `grainstorm extend " + opts.out_dir +
+           " --steps M` runs it M steps longer");
+  go_on(opts, d, d.scene);
+}
+
+void extend(const RunOptions& opts) {
+  const RunDirectory d = open_run_directory(opts.out_dir);
+  if (!finished(d) || d.info.step < d.scene.run.steps) {
+    const bool on_plateau = d.summary && d.summary->contains("plateau") &&
+                            (*d.summary)["plateau"].value("reached", false);
+    if (on_plateau)
+      refuse(opts.out_dir + ": the run ended on its plateau (run.until.plateau) at step " +
+             std::to_string(d.info.step) + "; a longer run would end there too");
+    refuse(opts.out_dir + ": the run did not finish; `grainstorm resume " + opts.out_dir +
+           "` goes on with it");
+  }
+  if (opts.extra_steps > INT64_MAX - d.scene.run.steps) refuse("--steps: too many steps");
+  Scene longer = d.scene;
+  longer.run.steps += opts.extra_steps;
+  go_on(opts, d, longer);
 }
 
 }  // namespace
@@ -88,10 +234,39 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("scene", opts->scene_file, "Scene JSON file")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", opts->out_dir, "Write DIR/frames.jsonl and DIR/summary.json");
+  cmd->add_option("--out", opts->out_dir,
+                  "Write DIR/scene.json, DIR/frames.jsonl and DIR/summary.json");
+  cmd->add_option("--checkpoint-every", opts->checkpoint_every,
+                  "Write DIR/checkpoint.bin every N steps, or every T seconds with 'Ts'");
   cmd->add_flag("--json", opts->json,
                 "One JSON object per line: the frames, then {\"summary\": ...}");
   cmd->callback([opts] { run(*opts); });
+}
+
+void add_resume_commands(CLI::App& app) {
+  auto opts = std::make_shared<RunOptions>();
+  CLI::App* resume_cmd =
+      app.add_subcommand("resume", "Go on with an unfinished `run --out DIR` from its checkpoint");
+  resume_cmd->add_option("dir", opts->out_dir, "The run's --out directory")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  resume_cmd->add_option("--checkpoint-every", opts->checkpoint_every,
+                         "Another checkpoint interval (N steps or 'Ts')");
+  resume_cmd->add_flag("--json", opts->json, "Frames and summary as JSON lines");
+  resume_cmd->callback([opts] { resume(*opts); });
+
+  CLI::App* extend_cmd =
+      app.add_subcommand("extend", "Run a finished `run --out DIR` M steps longer");
+  extend_cmd->add_option("dir", opts->out_dir, "The run's --out directory")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  extend_cmd->add_option("--steps", opts->extra_steps, "Steps to add")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  extend_cmd->add_option("--checkpoint-every", opts->checkpoint_every,
+                         "Another checkpoint interval (N steps or 'Ts')");
+  extend_cmd->add_flag("--json", opts->json, "Frames and summary as JSON lines");
+  extend_cmd->callback([opts] { extend(*opts); });
 }
 
 }  // namespace grainstorm::client
