@@ -8,8 +8,9 @@
 
 namespace grainstorm {
 
-// The header for `info` (version and checksum filled in), then the body.
-std::string seal_checkpoint(const CheckpointInfo& info, std::string_view body);
+// Fills in the header of `checkpoint`, whose first kCheckpointHeaderBytes the body's writer left
+// for it (StateWriter(kCheckpointHeaderBytes)): `info`, the version, the body's length and checksum.
+void seal_checkpoint(const CheckpointInfo& info, std::string& checkpoint);
 // The body of a checkpoint that inspect_checkpoint() accepted.
 std::string_view checkpoint_body(std::string_view checkpoint);
 

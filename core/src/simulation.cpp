@@ -92,10 +92,10 @@ struct Simulation::Impl {
     return *run;
   }
 
-  // The body of a checkpoint: each part in turn, the effects by name so that a checkpoint of
-  // other effects is refused even where the fingerprints collide.
+  // A checkpoint with room for its header, then the body: each part in turn, the effects by name
+  // so that a checkpoint of other effects is refused even where the fingerprints collide.
   std::string save() const {
-    StateWriter out;
+    StateWriter out(kCheckpointHeaderBytes);
     world.save(out);
     out.put(static_cast<std::uint64_t>(effects.size()));
     for (const auto& e : effects) {
@@ -150,8 +150,10 @@ Simulation::Simulation(const Scene& scene, std::string_view checkpoint) {
 
 std::string Simulation::checkpoint() const {
   const Impl& m = *impl_;
-  return seal_checkpoint({kCheckpointVersion, scene_fingerprint(m.scene), m.world.step, m.next_seq},
-                         m.save());
+  std::string checkpoint = m.save();
+  seal_checkpoint({kCheckpointVersion, scene_fingerprint(m.scene), m.world.step, m.next_seq},
+                  checkpoint);
+  return checkpoint;
 }
 Simulation::~Simulation() = default;
 

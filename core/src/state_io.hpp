@@ -19,6 +19,9 @@ namespace grainstorm {
 
 class StateWriter {
  public:
+  // `reserved` zero bytes first: room for a header written once the rest is known.
+  explicit StateWriter(std::size_t reserved = 0) : bytes_(reserved, '\0') {}
+
   template <class... T>
   void put(const T&... values) {
     (put_one(values), ...);

@@ -9,7 +9,7 @@
 //   bytes 24-31  step (int64)
 //   bytes 32-39  frames produced so far (int64): the next frame's seq
 //   bytes 40-47  body length in bytes (uint64)
-//   bytes 48-55  FNV-1a 64 of the body (uint64)
+//   bytes 48-55  checksum of the body (uint64, a 64-bit multiply-xorshift hash of its words)
 // All integers and doubles are in the writer's byte order; the body is the state of each part of
 // the simulation in turn (grains, neighbour list, effects, run averages), written as raw values,
 // so a checkpoint moves between machines of one architecture, not across byte orders. The
