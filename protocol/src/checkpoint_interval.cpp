@@ -1,5 +1,6 @@
 #include "grainstorm/protocol/checkpoint_interval.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -29,18 +30,26 @@ CheckpointInterval CheckpointInterval::parse(const std::string& text) {
 
 bool CheckpointInterval::due(std::int64_t step) {
   if (step == last_step_) return false;
+  if (steps_ > 0) {
+    if (step % steps_ != 0) return false;
+    last_step_ = step;
+    return true;
+  }
   const auto now = std::chrono::steady_clock::now();
-  if (steps_ == 0 && last_step_ < 0) {  // the first boundary starts the clock
+  const double elapsed = std::chrono::duration<double>(now - last_time_).count();
+  if (measuring_) {
+    last_cost_ = elapsed;
+    measuring_ = false;
+  }
+  if (last_step_ < 0) {  // the first boundary starts the clock
     last_step_ = step;
     last_time_ = now;
     return false;
   }
-  const bool is_due = steps_ > 0
-                          ? step % steps_ == 0
-                          : std::chrono::duration<double>(now - last_time_).count() >= seconds_;
-  if (!is_due) return false;
+  if (elapsed < std::max(seconds_, kCostShare * last_cost_)) return false;
   last_step_ = step;
   last_time_ = now;
+  measuring_ = true;
   return true;
 }
 

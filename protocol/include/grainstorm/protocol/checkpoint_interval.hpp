@@ -1,5 +1,8 @@
 // How often a run is checkpointed: every N steps ("5000") or every T seconds of the run's wall
 // time ("30s"). `grainstorm run --checkpoint-every` and `grainstormd --checkpoint-every` take it.
+// By time, a checkpoint also waits for kCostShare times what the last one took (from the
+// boundary it was due at to the next): checkpoints of a big bed then cost at most 1 / kCostShare
+// of its run whatever T is.
 #pragma once
 
 #include <chrono>
@@ -15,8 +18,10 @@ class CheckpointInterval {
   const std::string& text() const { return text_; }
 
   // Whether a checkpoint is due at this step boundary: at each multiple of N, or once T seconds
-  // have passed since the last one (or since the first call).
+  // (and kCostShare times the last one's cost) have passed since the last one (or the first call).
   bool due(std::int64_t step);
+
+  static constexpr double kCostShare = 200.0;
 
  private:
   std::string text_;
@@ -24,6 +29,8 @@ class CheckpointInterval {
   double seconds_ = 0.0;
   std::int64_t last_step_ = -1;
   std::chrono::steady_clock::time_point last_time_{};
+  bool measuring_ = false;  // the last call was due: this one measures what the checkpoint took
+  double last_cost_ = 0.0;  // seconds
 };
 
 }  // namespace grainstorm::protocol
