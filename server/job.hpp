@@ -9,7 +9,7 @@
 namespace grainstorm::server {
 
 // queued -> running -> succeeded | failed | cancelled; queued -> cancelled; a running job goes
-// back to queued when the daemon stops (or dies) under it.
+// back to queued when the daemon stops (or dies) under it, and a succeeded one by job.extend.
 enum class JobState { queued, running, succeeded, failed, cancelled };
 
 std::string_view to_string(JobState state);
@@ -30,10 +30,18 @@ struct JobRecord {
   std::optional<double> finished_at;
   std::int64_t steps_done = 0;
   std::int64_t steps_total = 0;
-  std::int64_t frames = 0;  // frames stored so far for the current attempt
-  int attempts = 0;         // times a worker started it
+  std::int64_t frames = 0;                        // frames stored so far for the current attempt
+  int attempts = 0;                               // times a worker started it
+  std::optional<std::int64_t> resumed_from_step;  // the current attempt went on from a checkpoint
   std::string error;
   std::string summary;  // JSON text; empty until the job ends with one
+};
+
+// A running job's latest checkpoint (grainstorm/checkpoint.hpp), or a succeeded job's last one.
+struct JobCheckpoint {
+  std::int64_t step = 0;
+  std::int64_t frames = 0;  // the job's frames up to it: seq 0 .. frames - 1
+  std::string body;
 };
 
 double unix_now();

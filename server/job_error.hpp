@@ -23,6 +23,7 @@ class JobError : public std::runtime_error {
     unknown_job,       // no job with that id
     not_finished,      // the job has not ended: state
     store_unwritable,  // the store takes no writes now; the reason says what was left undone
+    not_extendable,    // job.extend of a job that did not succeed with a checkpoint: reason
   };
 
   JobError(Kind kind, std::string reason) : std::runtime_error(reason), kind_(kind) {}

@@ -6,6 +6,7 @@
 #include <random>
 #include <utility>
 
+#include "grainstorm/protocol/checkpoint_interval.hpp"
 #include "grainstorm/protocol/frame_json.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 #include "job_error.hpp"
@@ -45,7 +46,10 @@ JobError store_unwritable(const StoreUnwritable& e, const std::string& what) {
 class JobManager::Hooks final : public RunHooks {
  public:
   Hooks(JobManager& manager, std::string id, Running& running)
-      : manager_(manager), id_(std::move(id)), running_(running) {}
+      : manager_(manager),
+        id_(std::move(id)),
+        running_(running),
+        interval_(protocol::CheckpointInterval::parse(manager.policy_.checkpoint_every)) {}
 
   // A frame is streamed only once it is stored. One that cannot be stored before the job is
   // cancelled or the daemon stops is dropped: the run stops at its next step anyway.
@@ -56,10 +60,19 @@ class JobManager::Hooks final : public RunHooks {
   }
   bool should_stop() override { return running_.cancel || manager_.stopping_; }
 
+  bool checkpoint_due(std::int64_t step) override { return interval_.due(step); }
+  // Stored after the frames it counts (each committed before it was streamed), so that the
+  // store never holds a checkpoint ahead of its frames.
+  void on_checkpoint(JobCheckpoint c) override {
+    const auto store = [&] { manager_.store_.save_checkpoint(id_, c.step, c.frames, c.body); };
+    manager_.persist(id_, JobState::running, store, [this] { return should_stop(); });
+  }
+
  private:
   JobManager& manager_;
   std::string id_;
   Running& running_;
+  protocol::CheckpointInterval interval_;
 };
 
 JobManager::JobManager(JobStore& store, FrameHub& hub, JobQueue& queue, JobLimits limits,
@@ -222,6 +235,53 @@ void JobManager::remove(std::string_view id) {
   spdlog::info("job {} deleted", job.id);
 }
 
+JobRecord JobManager::extend(std::string_view id, std::int64_t steps) {
+  if (stopping_) throw JobError(JobError::Kind::shutting_down, "server is shutting down");
+  const JobRecord job = get_with_texts(id);
+  if (!is_terminal(job.state)) {
+    throw JobError::not_finished(job.state, "job is " + std::string(to_string(job.state)) +
+                                                ": only a finished job can be extended");
+  }
+  const auto refuse = [](const std::string& why) {
+    throw JobError(JobError::Kind::not_extendable, why);
+  };
+  if (job.state != JobState::succeeded)
+    refuse("job " + std::string(to_string(job.state)) + "; only a succeeded job can be extended");
+  const json summary = json::parse(job.summary, nullptr, false);
+  if (summary.contains("plateau") && summary["plateau"].value("reached", false))
+    refuse("the run ended on its plateau (run.until.plateau); a longer run would end there too");
+  json scene = json::parse(job.scene);
+  const std::int64_t old_steps = scene["run"]["steps"].get<std::int64_t>();
+  if (steps > limits_.max_steps - old_steps)
+    throw JobError::in_scene(JobError::Kind::limit_exceeded, "/run/steps",
+                             std::to_string(old_steps) + " + " + std::to_string(steps) +
+                                 " steps exceed this server's limit of " +
+                                 std::to_string(limits_.max_steps),
+                             limits_.max_steps);
+  scene["run"]["steps"] = old_steps + steps;
+  const std::string longer = protocol::to_json(validate(scene)).dump();
+
+  std::lock_guard lock(submit_mutex_);
+  if (queue_.size() >= queue_.capacity()) {
+    throw JobError(JobError::Kind::queue_full,
+                   "the queue holds its limit of " + std::to_string(queue_.capacity()) + " jobs");
+  }
+  bool extended = false;
+  try {
+    extended = store_.extend(job.id, longer, old_steps + steps);
+  } catch (const StoreUnwritable& e) {
+    throw store_unwritable(e, "the job was not extended");
+  }
+  if (!extended)
+    refuse(
+        "the job has no checkpoint to go on from (it was deleted meanwhile, or "
+        "it finished before checkpoints were kept)");
+  queue_.push({job.id, job.priority, job.order});
+  hub_.publish_state(job.id, JobState::queued, state_line(job.id, JobState::queued, ""));
+  spdlog::info("job {} extended by {} steps to {}, queued", job.id, steps, old_steps + steps);
+  return get(id);
+}
+
 std::optional<std::string> JobManager::paused(std::string_view id) const {
   std::lock_guard lock(running_mutex_);
   const auto it = running_.find(id);
@@ -260,15 +320,17 @@ void JobManager::run(const QueuedJob& queued, Running& running) {
   const JobRecord job = get_with_texts(queued.id);
   const auto stopping = [this] { return stopping_.load(); };
   // Not started before the daemon stops: still queued in the store, the next start runs it.
-  const auto start = [&] { store_.start(job.id, unix_now()); };
+  std::optional<JobCheckpoint> from;
+  const auto start = [&] { from = store_.start(job.id, unix_now()); };
   if (!persist(job.id, JobState::queued, start, stopping)) return;
   hub_.publish_state(job.id, JobState::running, state_line(job.id, JobState::running, ""));
-  spdlog::info("job {} running (attempt {})", job.id, job.attempts + 1);
+  spdlog::info("job {} running (attempt {}{})", job.id, job.attempts + 1,
+               from ? ", from step " + std::to_string(from->step) : std::string());
   Hooks hooks(*this, job.id, running);
-  const RunOutcome outcome = run_scene(job.scene, hooks);
+  const RunOutcome outcome = run_scene(job.scene, hooks, from);
   switch (outcome.end) {
     case RunOutcome::End::completed:
-      finish(job.id, JobState::succeeded, "", outcome.summary);
+      finish(job.id, JobState::succeeded, "", outcome.summary, outcome.last);
       break;
     case RunOutcome::End::failed:
       finish(job.id, JobState::failed, outcome.error, "");
@@ -276,9 +338,10 @@ void JobManager::run(const QueuedJob& queued, Running& running) {
     case RunOutcome::End::stopped:
       if (running.cancel) {
         finish(job.id, JobState::cancelled, "", outcome.summary);
-      } else if (persist(
-                     job.id, JobState::running, [&] { store_.requeue(job.id); }, stopping)) {
-        spdlog::info("job {} stopped by shutdown, re-queued", job.id);
+      } else if (persist(job.id, JobState::running, [&] { store_.requeue(job.id, outcome.last); },
+                         stopping)) {
+        spdlog::info("job {} stopped by shutdown at step {}, re-queued", job.id,
+                     outcome.last ? outcome.last->step : 0);
       }
       break;
   }
@@ -287,10 +350,10 @@ void JobManager::run(const QueuedJob& queued, Running& running) {
 // The end of a job is announced only once the store holds it. If the daemon stops before the
 // store has room for it, the job stays running there and the next start runs it again.
 void JobManager::finish(const std::string& id, JobState state, const std::string& error,
-                        const std::string& summary) {
+                        const std::string& summary, const std::optional<JobCheckpoint>& last) {
   std::int64_t pruned = 0;
   const auto write = [&] {
-    pruned = store_.finish(id, state, unix_now(), error, summary, policy_.keep_finished);
+    pruned = store_.finish(id, state, unix_now(), error, summary, policy_.keep_finished, last);
   };
   if (!persist(id, JobState::running, write, [this] { return stopping_.load(); })) {
     spdlog::warn("job {}: the store did not record that it {}; the next start runs it again", id,

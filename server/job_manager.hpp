@@ -38,6 +38,9 @@ struct JobPolicy {
   // instead of being run again: a job that kills the daemon must not do so forever.
   int max_crashes = 3;
   std::int64_t keep_finished = 1000;  // finished jobs kept, the latest to finish; 0: all
+  // How often a running job is checkpointed (protocol::CheckpointInterval): a crash or a stop
+  // loses at most this much of its work.
+  std::string checkpoint_every = "5s";
   // While the store takes no writes, a paused job tries again this often (and on any commit).
   std::chrono::milliseconds store_retry{1000};
 };
@@ -71,6 +74,10 @@ class JobManager {
   // Deletes a finished job and its frames; throws JobError: unknown job, not finished, store
   // unwritable.
   void remove(std::string_view id);
+  // Queues a succeeded job again to run `steps` more steps from its last checkpoint; throws
+  // JobError: shutting down, unknown job, not finished, not extendable, limit exceeded, queue
+  // full, store unwritable.
+  JobRecord extend(std::string_view id, std::int64_t steps);
   // Why a job is paused (it waits for the store to take writes); nullopt when it is not.
   std::optional<std::string> paused(std::string_view id) const;
   // The job.state notification that announced the pause, for a watcher that joins during it.
@@ -101,7 +108,7 @@ class JobManager {
   std::shared_ptr<Running> claim(const QueuedJob& job);
   void run(const QueuedJob& job, Running& running);
   void finish(const std::string& id, JobState state, const std::string& error,
-              const std::string& summary);
+              const std::string& summary, const std::optional<JobCheckpoint>& last = std::nullopt);
   void fail(const std::string& id, const std::string& why);
   // Runs `write` until it commits, the job paused in `state` while the store takes no writes; false
   // once `give_up` says so first.

@@ -2,8 +2,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
+
+#include "job.hpp"
 
 namespace grainstorm::server {
 
@@ -14,17 +17,24 @@ class RunHooks {
   virtual void on_frame(std::int64_t seq, std::int64_t step, std::string frame_json) = 0;
   // Polled at every step boundary (the core's Observer::should_stop).
   virtual bool should_stop() = 0;
+  // Polled at every step boundary: whether to take a checkpoint there.
+  virtual bool checkpoint_due(std::int64_t step) = 0;
+  // A checkpoint, taken once every frame it counts went through on_frame.
+  virtual void on_checkpoint(JobCheckpoint checkpoint) = 0;
 };
 
 struct RunOutcome {
   enum class End { completed, stopped, failed };
   End end = End::failed;
-  std::string summary;  // JSON text of to_json(Summary, Scene); also set when stopped
-  std::string error;    // why it failed
+  std::string summary;                // JSON text of to_json(Summary, Scene); also set when stopped
+  std::string error;                  // why it failed
+  std::optional<JobCheckpoint> last;  // where it ended or stopped (not when it failed)
 };
 
 // `scene_json` is a completed scene as the store keeps it; the run is the same, bit for bit, as
-// `grainstorm run` of that scene.
-RunOutcome run_scene(std::string_view scene_json, RunHooks& hooks);
+// `grainstorm run` of that scene. With `from`, it goes on from that checkpoint of the scene (a
+// checkpoint the core refuses fails the run, with the reason).
+RunOutcome run_scene(std::string_view scene_json, RunHooks& hooks,
+                     const std::optional<JobCheckpoint>& from = std::nullopt);
 
 }  // namespace grainstorm::server

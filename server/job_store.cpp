@@ -8,8 +8,9 @@
 namespace grainstorm::server {
 namespace {
 
-// Schema version 1 added jobs.crashes; a store of version 0 gets it on open.
-constexpr int kSchemaVersion = 1;
+// Version 1 added jobs.crashes, version 2 jobs.resumed_from_step and the checkpoints; an older
+// store gets what it lacks on open.
+constexpr int kSchemaVersion = 2;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS jobs (
@@ -28,7 +29,8 @@ CREATE TABLE IF NOT EXISTS jobs (
   attempts INTEGER NOT NULL DEFAULT 0,
   error TEXT NOT NULL DEFAULT '',
   summary TEXT NOT NULL DEFAULT '',
-  crashes INTEGER NOT NULL DEFAULT 0
+  crashes INTEGER NOT NULL DEFAULT 0,
+  resumed_from_step INTEGER
 );
 CREATE INDEX IF NOT EXISTS jobs_by_state ON jobs (state, ord);
 CREATE TABLE IF NOT EXISTS frames (
@@ -37,15 +39,21 @@ CREATE TABLE IF NOT EXISTS frames (
   body TEXT NOT NULL,
   PRIMARY KEY (job_id, seq)
 ) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS checkpoints (
+  job_id TEXT PRIMARY KEY,
+  step INTEGER NOT NULL,
+  frames INTEGER NOT NULL,
+  body BLOB NOT NULL
+);
 )sql";
 
 // Column lists: the full record, and the listing one (scene and summary left out).
 constexpr const char* kAll =
     "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, scene, summary FROM jobs ";
+    "steps_total, frames, attempts, error, resumed_from_step, scene, summary FROM jobs ";
 constexpr const char* kLight =
     "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, '', '' FROM jobs ";
+    "steps_total, frames, attempts, error, resumed_from_step, '', '' FROM jobs ";
 
 constexpr const char* kFinished = "state IN ('succeeded', 'failed', 'cancelled')";
 
@@ -67,8 +75,9 @@ JobRecord read_record(const sqlite::Statement& row) {
   job.frames = row.int64(10);
   job.attempts = static_cast<int>(row.int64(11));
   job.error = row.text(12);
-  job.scene = row.text(13);
-  job.summary = row.text(14);
+  job.resumed_from_step = row.optional_int64(13);
+  job.scene = row.text(14);
+  job.summary = row.text(15);
   return job;
 }
 
@@ -76,6 +85,13 @@ int user_version(const sqlite::Database& db) {
   sqlite::Statement st(db, "PRAGMA user_version");
   st.step();
   return static_cast<int>(st.int64(0));
+}
+
+std::optional<JobCheckpoint> read_checkpoint(const sqlite::Database& db, std::string_view id) {
+  sqlite::Statement st(db, "SELECT step, frames, body FROM checkpoints WHERE job_id = ?");
+  st.bind(1, id);
+  if (!st.step()) return std::nullopt;
+  return JobCheckpoint{st.int64(0), st.int64(1), st.blob(2)};
 }
 
 bool has_jobs_table(const sqlite::Database& db) {
@@ -136,8 +152,12 @@ std::string JobStore::run_check(StoreOptions::Check check) {
 void JobStore::migrate() {
   if (user_version(db_) >= kSchemaVersion) return;
   sqlite::Transaction tx(db_);
-  if (has_jobs_table(db_)) {
+  const int version = user_version(db_);
+  if (has_jobs_table(db_) && version < 1) {
     db_.exec("ALTER TABLE jobs ADD COLUMN crashes INTEGER NOT NULL DEFAULT 0");
+  }
+  if (has_jobs_table(db_) && version < 2) {
+    db_.exec("ALTER TABLE jobs ADD COLUMN resumed_from_step INTEGER");
   }
   db_.exec(kSchema);
   db_.exec(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
@@ -248,16 +268,62 @@ std::int64_t JobStore::next_order() const {
   return st.int64(0);
 }
 
-void JobStore::start(std::string_view id, double now) {
+std::optional<JobCheckpoint> JobStore::start(std::string_view id, double now) {
+  std::optional<JobCheckpoint> checkpoint;
   write([&] {
     sqlite::Transaction tx(db_);
-    sqlite::Statement(db_, "DELETE FROM frames WHERE job_id = ?").bind(1, id).run();
+    checkpoint = read_checkpoint(db_, id);
+    const std::int64_t frames = checkpoint ? checkpoint->frames : 0;
+    const std::int64_t step = checkpoint ? checkpoint->step : 0;
+    sqlite::Statement(db_, "DELETE FROM frames WHERE job_id = ? AND seq >= ?")
+        .bind(1, id)
+        .bind(2, frames)
+        .run();
     sqlite::Statement st(db_,
-                         "UPDATE jobs SET state = 'running', started_at = ?, steps_done = 0, "
-                         "frames = 0, attempts = attempts + 1 WHERE id = ?");
-    st.bind(1, now).bind(2, id).run();
+                         "UPDATE jobs SET state = 'running', started_at = ?, steps_done = ?, "
+                         "frames = ?, attempts = attempts + 1, resumed_from_step = ? WHERE id = ?");
+    const std::optional<std::int64_t> resumed_from =
+        checkpoint ? std::optional(step) : std::nullopt;
+    st.bind(1, now).bind(2, step).bind(3, frames).bind(4, resumed_from).bind(5, id).run();
     tx.commit();
   });
+  return checkpoint;
+}
+
+void JobStore::save_checkpoint(std::string_view id, std::int64_t step, std::int64_t frames,
+                               std::string_view body) {
+  write([&] { put_checkpoint(id, step, frames, body); });
+}
+
+void JobStore::put_checkpoint(std::string_view id, std::int64_t step, std::int64_t frames,
+                              std::string_view body) {
+  sqlite::Statement(db_,
+                    "INSERT OR REPLACE INTO checkpoints (job_id, step, frames, body) "
+                    "VALUES (?, ?, ?, ?)")
+      .bind(1, id)
+      .bind(2, step)
+      .bind(3, frames)
+      .bind_blob(4, body)
+      .run();
+}
+
+std::optional<JobCheckpoint> JobStore::checkpoint(std::string_view id) const {
+  const Reader reader(*this);
+  return read_checkpoint(reader.db(), id);
+}
+
+bool JobStore::extend(std::string_view id, std::string_view scene, std::int64_t steps_total) {
+  bool extended = false;
+  write([&] {
+    sqlite::Statement st(db_,
+                         "UPDATE jobs SET state = 'queued', scene = ?, steps_total = ?, "
+                         "started_at = NULL, finished_at = NULL, summary = '', error = '' "
+                         "WHERE id = ? AND state = 'succeeded' AND "
+                         "EXISTS (SELECT 1 FROM checkpoints WHERE job_id = jobs.id)");
+    st.bind(1, scene).bind(2, steps_total).bind(3, id).run();
+    extended = sqlite3_changes(db_.handle()) > 0;
+  });
+  return extended;
 }
 
 void JobStore::add_frame(std::string_view id, std::int64_t seq, std::int64_t step,
@@ -279,10 +345,16 @@ void JobStore::add_frame(std::string_view id, std::int64_t seq, std::int64_t ste
 }
 
 std::int64_t JobStore::finish(std::string_view id, JobState state, double now,
-                              std::string_view error, std::string_view summary, std::int64_t keep) {
+                              std::string_view error, std::string_view summary, std::int64_t keep,
+                              const std::optional<JobCheckpoint>& last) {
   std::int64_t pruned = 0;
   write([&] {
     sqlite::Transaction tx(db_);
+    if (last) {
+      put_checkpoint(id, last->step, last->frames, last->body);
+    } else {
+      sqlite::Statement(db_, "DELETE FROM checkpoints WHERE job_id = ?").bind(1, id).run();
+    }
     sqlite::Statement st(db_,
                          "UPDATE jobs SET state = ?, finished_at = ?, error = ?, summary = ? "
                          "WHERE id = ?");
@@ -309,11 +381,14 @@ std::int64_t JobStore::prune_or_not(std::int64_t keep) {
   }
 }
 
-void JobStore::requeue(std::string_view id) {
+void JobStore::requeue(std::string_view id, const std::optional<JobCheckpoint>& at) {
   write([&] {
+    sqlite::Transaction tx(db_);
+    if (at) put_checkpoint(id, at->step, at->frames, at->body);
     sqlite::Statement(db_, "UPDATE jobs SET state = 'queued', started_at = NULL WHERE id = ?")
         .bind(1, id)
         .run();
+    tx.commit();
   });
 }
 
@@ -325,7 +400,10 @@ bool JobStore::remove(std::string_view id) {
         .bind(1, id)
         .run();
     removed = sqlite3_changes(db_.handle()) > 0;
-    if (removed) sqlite::Statement(db_, "DELETE FROM frames WHERE job_id = ?").bind(1, id).run();
+    if (removed) {
+      sqlite::Statement(db_, "DELETE FROM frames WHERE job_id = ?").bind(1, id).run();
+      sqlite::Statement(db_, "DELETE FROM checkpoints WHERE job_id = ?").bind(1, id).run();
+    }
     tx.commit();
   });
   return removed;
@@ -344,9 +422,12 @@ std::int64_t JobStore::prune(std::int64_t keep) {
 std::int64_t JobStore::delete_beyond(std::int64_t keep) {
   const std::string beyond = std::string("(SELECT id FROM jobs WHERE ") + kFinished +
                              " ORDER BY finished_at DESC, ord DESC LIMIT -1 OFFSET ?)";
-  sqlite::Statement(db_, ("DELETE FROM frames WHERE job_id IN " + beyond).c_str())
-      .bind(1, keep)
-      .run();
+  for (const char* table : {"frames", "checkpoints"}) {
+    sqlite::Statement(db_,
+                      ("DELETE FROM " + std::string(table) + " WHERE job_id IN " + beyond).c_str())
+        .bind(1, keep)
+        .run();
+  }
   sqlite::Statement(db_, ("DELETE FROM jobs WHERE id IN " + beyond).c_str()).bind(1, keep).run();
   return sqlite3_changes(db_.handle());
 }
@@ -355,7 +436,12 @@ std::vector<std::string> JobStore::recover(int max_crashes, double now) {
   std::vector<std::string> failed;
   write([&] {
     sqlite::Transaction tx(db_);
-    db_.exec("UPDATE jobs SET crashes = crashes + 1 WHERE state = 'running'");
+    // A crash after a new checkpoint counts alone: the job got further, so it is not what kills
+    // the daemon every time.
+    db_.exec(
+        "UPDATE jobs SET crashes = CASE WHEN COALESCE((SELECT step FROM checkpoints WHERE job_id "
+        "= jobs.id), 0) > COALESCE(resumed_from_step, 0) THEN 1 ELSE crashes + 1 END "
+        "WHERE state = 'running'");
     sqlite::Statement doomed(db_, "SELECT id FROM jobs WHERE state = 'running' AND crashes >= ?");
     doomed.bind(1, max_crashes);
     while (doomed.step()) failed.push_back(doomed.text(0));

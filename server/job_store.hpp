@@ -72,21 +72,34 @@ class JobStore {
 
   // Writes throw StoreUnwritable (no room, locked), sqlite::Error for anything else.
   void insert(const JobRecord& job);
-  // Starts an attempt: running, attempts + 1, progress and frames of earlier attempts cleared.
-  void start(std::string_view id, double now);
+  // Starts an attempt: running, attempts + 1. With a checkpoint the attempt goes on from it: the
+  // frames it counts are kept, later ones deleted, resumed_from_step set, and it is returned;
+  // without one every frame of earlier attempts is deleted.
+  std::optional<JobCheckpoint> start(std::string_view id, double now);
+  // Replaces the job's checkpoint; every frame it counts was added before.
+  void save_checkpoint(std::string_view id, std::int64_t step, std::int64_t frames,
+                       std::string_view body);
+  std::optional<JobCheckpoint> checkpoint(std::string_view id) const;
+  // A succeeded job with a checkpoint is queued again under `scene` (its run.steps longer);
+  // false when the job is not such a one.
+  bool extend(std::string_view id, std::string_view scene, std::int64_t steps_total);
   void add_frame(std::string_view id, std::int64_t seq, std::int64_t step, std::string_view json);
   // Ends a job and, in the same transaction, deletes the finished jobs beyond the `keep` that
-  // finished last (none when `keep` is 0); returns how many it deleted.
+  // finished last (none when `keep` is 0); returns how many it deleted. `last` replaces the job's
+  // checkpoint (a succeeded job keeps it for job.extend); without it the checkpoint is deleted.
   std::int64_t finish(std::string_view id, JobState state, double now, std::string_view error,
-                      std::string_view summary, std::int64_t keep = 0);
-  // Puts a job back in the queue (the daemon stopped under it).
-  void requeue(std::string_view id);
+                      std::string_view summary, std::int64_t keep = 0,
+                      const std::optional<JobCheckpoint>& last = std::nullopt);
+  // Puts a job back in the queue (the daemon stopped under it), with the checkpoint where it
+  // stopped when there is one.
+  void requeue(std::string_view id, const std::optional<JobCheckpoint>& at = std::nullopt);
   // Deletes a finished job and its frames; false when there is no finished job of that id.
   bool remove(std::string_view id);
   // Deletes the finished jobs beyond the `keep` that finished last; returns how many.
   std::int64_t prune(std::int64_t keep);
-  // On start-up: jobs a dead daemon left running count one crash more, and are queued again, or
-  // failed once they have `max_crashes`. Returns the ids of those failed.
+  // On start-up: jobs a dead daemon left running count one crash more (or restart the count at one
+  // when they made a checkpoint after their last start), and are queued again, or failed once
+  // they have `max_crashes`. Returns the ids of those failed.
   std::vector<std::string> recover(int max_crashes, double now);
 
   StoreHealth health() const;
@@ -99,6 +112,8 @@ class JobStore {
   std::unique_ptr<sqlite::Database> take_reader() const;
   void return_reader(std::unique_ptr<sqlite::Database> db) const;
   void write(const std::function<void()>& body);
+  void put_checkpoint(std::string_view id, std::int64_t step, std::int64_t frames,
+                      std::string_view body);     // inside a write
   std::int64_t delete_beyond(std::int64_t keep);  // inside a write
   std::int64_t prune_or_not(std::int64_t keep);   // inside a write
   void migrate();

@@ -35,19 +35,21 @@ json store_json(const StoreHealth& health) {
 json job_json(const JobRecord& job, const std::optional<std::string>& paused) {
   const double fraction =
       job.steps_total > 0 ? static_cast<double>(job.steps_done) / job.steps_total : 0.0;
-  json out{{"id", job.id},
-           {"name", job.name},
-           {"state", to_string(job.state)},
-           {"priority", job.priority},
-           {"submitted_at", job.submitted_at},
-           {"started_at", optional_number(job.started_at)},
-           {"finished_at", optional_number(job.finished_at)},
-           {"attempts", job.attempts},
-           {"progress",
-            {{"step", job.steps_done},
-             {"steps", job.steps_total},
-             {"frames", job.frames},
-             {"fraction", fraction}}}};
+  json out{
+      {"id", job.id},
+      {"name", job.name},
+      {"state", to_string(job.state)},
+      {"priority", job.priority},
+      {"submitted_at", job.submitted_at},
+      {"started_at", optional_number(job.started_at)},
+      {"finished_at", optional_number(job.finished_at)},
+      {"attempts", job.attempts},
+      {"resumed_from_step", job.resumed_from_step ? json(*job.resumed_from_step) : json(nullptr)},
+      {"progress",
+       {{"step", job.steps_done},
+        {"steps", job.steps_total},
+        {"frames", job.frames},
+        {"fraction", fraction}}}};
   if (!job.error.empty()) out["error"] = job.error;
   if (paused) out["paused"] = *paused;
   return out;
@@ -158,6 +160,13 @@ json remove(const MethodContext& ctx, const json& params) {
   return {{"id", id}, {"deleted", true}};
 }
 
+json extend(const MethodContext& ctx, const json& params) {
+  authorize(ctx, params, "job.extend");
+  const Params p(params, {"id", "steps"});
+  const std::string id = p.string("id");
+  return job_json(ctx, ctx.jobs.extend(id, p.int_in("steps", 1, kMaxInt)));
+}
+
 json watch(const MethodContext& ctx, const json& params, Connection& caller) {
   const Params p(params, {"id", "from_seq"});
   const JobRecord job = ctx.jobs.get(p.string("id"));
@@ -212,6 +221,8 @@ void add_methods(Dispatcher& dispatcher, const MethodContext& ctx) {
       "job.cancel", [c](const json& params, Connection&) { return cancel(*c, params); }, W::yes);
   add(
       "job.delete", [c](const json& params, Connection&) { return remove(*c, params); }, W::yes);
+  add(
+      "job.extend", [c](const json& params, Connection&) { return extend(*c, params); }, W::yes);
   add("job.watch",
       [c](const json& params, Connection& caller) { return watch(*c, params, caller); });
   add("job.result", [c](const json& params, Connection&) { return result(*c, params); });

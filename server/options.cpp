@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "grainstorm/protocol/checkpoint_interval.hpp"
+
 namespace grainstorm::server {
 
 namespace {
@@ -88,6 +90,17 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--max-crashes", o.policy.max_crashes,
                  "Times a job may be found running after the daemon died before it is failed")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--checkpoint-every", o.policy.checkpoint_every,
+                 "Checkpoint running jobs every N steps, or every T seconds of their run with 'Ts'")
+      ->check([](const std::string& text) {
+        try {
+          protocol::CheckpointInterval::parse(text);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      })
       ->capture_default_str();
   app.add_option("--keep-finished", o.policy.keep_finished,
                  "Finished jobs kept, the latest to finish (older ones are deleted); 0: all")

@@ -74,6 +74,12 @@ std::optional<std::int64_t> Params::optional_int(std::string_view key, std::int6
   return *n;
 }
 
+std::int64_t Params::int_in(std::string_view key, std::int64_t min, std::int64_t max) const {
+  const std::optional<std::int64_t> n = optional_int(key, min, max);
+  if (!n) throw rpc::invalid_params(pointer(key), "required");
+  return *n;
+}
+
 bool valid_job_id(std::string_view id) {
   const auto allowed = [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '.' || c == '_' || c == '-';

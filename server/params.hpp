@@ -21,6 +21,7 @@ class Params {
   std::optional<std::string> optional_string(std::string_view key) const;
   std::optional<std::int64_t> optional_int(std::string_view key, std::int64_t min,
                                            std::int64_t max) const;
+  std::int64_t int_in(std::string_view key, std::int64_t min, std::int64_t max) const;  // required
 
  private:
   const nlohmann::json* find(std::string_view key) const;

@@ -43,6 +43,8 @@ rpc::Error rpc_error(const JobError& e) {
     }
     case Kind::store_unwritable:
       return rpc::standard_error(rpc::code::store_unavailable, json{{"reason", e.reason()}});
+    case Kind::not_extendable:
+      return rpc::standard_error(rpc::code::not_extendable, about_id(e));
   }
   // Not reached for any kind: -Wswitch (an error here) catches a kind without its case.
   return rpc::standard_error(rpc::code::internal_error, json{{"reason", e.reason()}});

@@ -54,6 +54,8 @@ class Statement {
   Statement& bind(int index, double value);
   Statement& bind(int index, std::string_view value);
   Statement& bind(int index, const std::optional<double>& value);
+  Statement& bind(int index, const std::optional<std::int64_t>& value);
+  Statement& bind_blob(int index, std::string_view bytes);
 
   bool step();  // true while a row is available
   void run();   // steps a statement that returns no rows
@@ -61,7 +63,9 @@ class Statement {
   std::int64_t int64(int column) const;
   double real(int column) const;
   std::optional<double> optional_real(int column) const;
+  std::optional<std::int64_t> optional_int64(int column) const;
   std::string text(int column) const;
+  std::string blob(int column) const;
 
  private:
   sqlite3* db_;

@@ -34,6 +34,8 @@ const char* message_for(int c) {
       return "Shutting down";
     case code::store_unavailable:
       return "Store unavailable";
+    case code::not_extendable:
+      return "Job cannot be extended";
     default:
       return "Server error";
   }

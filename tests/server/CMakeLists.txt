@@ -27,7 +27,8 @@ add_executable(server_daemon_tests
   durability_test.cpp
   client_commands_test.cpp
   crash_classes_test.cpp
-  starvation_test.cpp)
+  starvation_test.cpp
+  checkpoint_test.cpp)
 target_include_directories(server_daemon_tests PRIVATE ../cli)
 target_compile_definitions(server_daemon_tests PRIVATE
   GRAINSTORMD="$<TARGET_FILE:grainstormd>" GRAINSTORM_CLI="$<TARGET_FILE:grainstorm>")

@@ -39,7 +39,8 @@ TEST_F(DaemonTest, KillNineAndRestartLoseNothingAndRerunTheRunningJob) {
   for (const auto& id : queued) wait_for_state(*client, id, "succeeded");
 }
 
-// The running job stops at a step boundary (a 20M-step run would outlast terminate()'s limit).
+// The running job stops at a step boundary (a 20M-step run would outlast terminate()'s limit),
+// checkpointed there: the next start goes on from that step.
 TEST_F(DaemonTest, SigtermWhileAJobRunsExitsZeroAndPersistsIt) {
   start({"--workers", "1"});
   auto client = connect();
@@ -52,6 +53,7 @@ TEST_F(DaemonTest, SigtermWhileAJobRunsExitsZeroAndPersistsIt) {
   client = connect();
   const json again = wait_for_state(*client, id, "running");
   EXPECT_EQ(again.at("attempts"), 2);
+  EXPECT_TRUE(again.at("resumed_from_step").is_number_integer()) << again;
   client->result("job.cancel", {{"id", id}});
 }
 

@@ -88,6 +88,41 @@ TEST_F(JobStoreTest, AJobFoundRunningMaxCrashesTimesIsFailedNotRunAgain) {
   EXPECT_EQ(store.find("b")->state, JobState::queued);  // its first crash
 }
 
+// A job that made a checkpoint since its last start got further: the crash counts alone, so a long
+// job on a daemon that dies now and then is not failed for it.
+TEST_F(JobStoreTest, ACrashAfterANewCheckpointStartsTheCountAgain) {
+  JobStore store(dir);
+  store.insert(job("a", 1));
+  for (int crash = 1; crash <= 5; ++crash) {
+    store.start("a", 1.0);
+    store.save_checkpoint("a", 100 * crash, crash, "state");
+    EXPECT_TRUE(store.recover(3, 2.0).empty()) << crash;
+  }
+  const auto resumed = store.start("a", 1.0);
+  ASSERT_TRUE(resumed);
+  EXPECT_EQ(resumed->step, 500);
+  EXPECT_EQ(store.find("a")->resumed_from_step, 500);
+  EXPECT_TRUE(store.recover(3, 2.0).empty());  // no new checkpoint: the second crash in a row
+  store.start("a", 1.0);
+  EXPECT_EQ(store.recover(3, 2.0), std::vector<std::string>{"a"});  // the third
+}
+
+// Starting from a checkpoint keeps the frames it counts and drops the later ones.
+TEST_F(JobStoreTest, StartFromACheckpointKeepsItsFrames) {
+  JobStore store(dir);
+  store.insert(job("a", 1));
+  store.start("a", 1.0);
+  for (int seq = 0; seq < 5; ++seq) store.add_frame("a", seq, 10 * (seq + 1), "{}");
+  store.save_checkpoint("a", 30, 3, "state");
+  const auto from = store.start("a", 2.0);
+  ASSERT_TRUE(from);
+  EXPECT_EQ(from->body, "state");
+  EXPECT_EQ(store.frames("a", 0, 10, 1 << 20).size(), 3u);
+  EXPECT_EQ(store.find("a")->steps_done, 30);
+  store.finish("a", JobState::failed, 3.0, "why", "");
+  EXPECT_FALSE(store.checkpoint("a"));  // only a succeeded job keeps one
+}
+
 TEST_F(JobStoreTest, ListsPageNewestFirst) {
   JobStore store(dir);
   for (int i = 1; i <= 5; ++i) store.insert(job("j" + std::to_string(i), i));

@@ -25,6 +25,7 @@ inline constexpr int job_not_finished = -32005;
 inline constexpr int id_conflict = -32006;
 inline constexpr int shutting_down = -32007;
 inline constexpr int store_unavailable = -32008;
+inline constexpr int not_extendable = -32009;
 }  // namespace code
 
 // The standard message of each code, so every error with one code reads the same.
