@@ -38,3 +38,9 @@ if(TARGET grainstormd)
                                              Threads::Threads grainstorm_warnings)
   add_dependencies(hostile_load grainstormd)
 endif()
+
+# Checkpoint size, time and throughput cost against N (docs/performance.md, Checkpoints).
+find_package(SQLite3 REQUIRED)
+add_executable(checkpoint checkpoint.cpp)
+target_link_libraries(checkpoint PRIVATE grainstorm_protocol SQLite::SQLite3 grainstorm_warnings)
+target_compile_definitions(checkpoint PRIVATE GRAINSTORM_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
