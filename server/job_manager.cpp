@@ -338,8 +338,9 @@ void JobManager::run(const QueuedJob& queued, Running& running) {
     case RunOutcome::End::stopped:
       if (running.cancel) {
         finish(job.id, JobState::cancelled, "", outcome.summary);
-      } else if (persist(job.id, JobState::running, [&] { store_.requeue(job.id, outcome.last); },
-                         stopping)) {
+      } else if (persist(
+                     job.id, JobState::running, [&] { store_.requeue(job.id, outcome.last); },
+                     stopping)) {
         spdlog::info("job {} stopped by shutdown at step {}, re-queued", job.id,
                      outcome.last ? outcome.last->step : 0);
       }
