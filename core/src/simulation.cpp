@@ -155,6 +155,7 @@ std::string Simulation::checkpoint() const {
                   checkpoint);
   return checkpoint;
 }
+
 Simulation::~Simulation() = default;
 
 void Simulation::advance(std::int64_t steps) {

@@ -1,7 +1,8 @@
-// A run stopped at any step and resumed from its checkpoint gives the frames and summary of the run
-// that never stopped, bit for bit, on one thread and on two; so does a finished run extended to a
-// longer one. A checkpoint that is damaged, torn, of another version or of another scene is
-// refused with a CheckpointError that says which.
+// A run stopped at any step (20 at random on a walled, vibrated bed that charges and removes
+// grains, 10 on a periodic splash-floor bed whose grains wait) and resumed from its checkpoint
+// gives the frames and summary of the run that never stopped, bit for bit, on one thread and on
+// two; so does a finished run extended to a longer one. A checkpoint that is damaged, torn, of
+// another version or of another scene is refused with a CheckpointError that says which.
 #include "grainstorm/checkpoint.hpp"
 
 #include <gtest/gtest.h>
@@ -110,19 +111,19 @@ Outcome stopped_and_resumed(const Scene& scene, std::int64_t step) {
   return out;
 }
 
-// Ten steps of each scene at random, with a boundary at a frame and the very first one among them.
-std::vector<std::int64_t> stop_points(std::uint64_t seed, std::int64_t steps) {
+// `count` steps at random, with a boundary at a frame and the very first one among them.
+std::vector<std::int64_t> stop_points(std::uint64_t seed, std::int64_t steps, std::size_t count) {
   std::mt19937_64 random(seed);
   std::uniform_int_distribution<std::int64_t> any(1, steps - 1);
   std::vector<std::int64_t> points{0, 1200};
-  while (points.size() < 10) points.push_back(any(random));
+  while (points.size() < count) points.push_back(any(random));
   return points;
 }
 
-void expect_resumes_bit_for_bit(const Scene& scene, std::uint64_t seed) {
+void expect_resumes_bit_for_bit(const Scene& scene, std::uint64_t seed, std::size_t points) {
   const Outcome whole = uninterrupted(scene);
   ASSERT_GT(whole.removed, 0) << "the scene must remove grains to test their state";
-  for (const std::int64_t step : stop_points(seed, scene.run.steps)) {
+  for (const std::int64_t step : stop_points(seed, scene.run.steps, points)) {
     const Outcome parts = stopped_and_resumed(scene, step);
     EXPECT_EQ(parts.frames, whole.frames) << "stopped at step " << step;
     EXPECT_EQ(parts.summary, whole.summary) << "stopped at step " << step;
@@ -130,16 +131,16 @@ void expect_resumes_bit_for_bit(const Scene& scene, std::uint64_t seed) {
 }
 
 TEST(Checkpoint, WalledVibratingResumesBitForBitOnOneThread) {
-  expect_resumes_bit_for_bit(walled_vibrating(1), 1);
+  expect_resumes_bit_for_bit(walled_vibrating(1), 1, 20);
 }
 TEST(Checkpoint, WalledVibratingResumesBitForBitOnTwoThreads) {
-  expect_resumes_bit_for_bit(walled_vibrating(2), 2);
+  expect_resumes_bit_for_bit(walled_vibrating(2), 2, 20);
 }
 TEST(Checkpoint, PeriodicSplashResumesBitForBitOnOneThread) {
-  expect_resumes_bit_for_bit(periodic_splash(1), 3);
+  expect_resumes_bit_for_bit(periodic_splash(1), 3, 10);
 }
 TEST(Checkpoint, PeriodicSplashResumesBitForBitOnTwoThreads) {
-  expect_resumes_bit_for_bit(periodic_splash(2), 4);
+  expect_resumes_bit_for_bit(periodic_splash(2), 4, 10);
 }
 
 // A checkpoint taken at the end of a run, resumed with a longer run.steps, is the longer run.

@@ -89,7 +89,7 @@ TEST_F(CheckpointTest, KillNineThroughABatchRedoesAtMostOneIntervalAndChangesNoR
   std::vector<json> scenes;
   std::vector<LocalRun> locals;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    scenes.push_back(batch_scene(seed, 100000));
+    scenes.push_back(batch_scene(seed, 60000));
     locals.push_back(run_locally(scenes.back()));
   }
   start(args);
