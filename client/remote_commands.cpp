@@ -5,13 +5,12 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "commands.hpp"
+#include "file_io.hpp"
 #include "grainstorm/protocol/json_text.hpp"
 #include "grainstorm/protocol/rpc.hpp"
 #include "job_stream.hpp"
@@ -36,14 +35,6 @@ struct RemoteOptions {
   std::int64_t from_seq = 0;
   std::string state;
 };
-
-std::string read_file(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot read " + file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // --token-file, else $GRAINSTORM_TOKEN; empty when neither is set.
 std::string token(const RemoteOptions& o) {
@@ -72,12 +63,16 @@ json with_token(json params, const RemoteOptions& o) {
   exit_with(e.code() == rpc::code::invalid_params ? kExitUsage : kExitFailure);
 }
 
+// One line a job; an attempt that went on from a checkpoint says from which step.
 void print_job(const json& job) {
   const json& p = job.at("progress");
-  std::printf("%-20s %-10s %5.1f%%  step %lld/%lld  attempts %d  %s\n",
+  const json& from = job.value("resumed_from_step", json(nullptr));
+  const std::string resumed =
+      from.is_number_integer() ? " (from step " + std::to_string(from.get<long long>()) + ")" : "";
+  std::printf("%-20s %-10s %5.1f%%  step %lld/%lld  attempts %d%s  %s\n",
               job.at("id").get<std::string>().c_str(), job.at("state").get<std::string>().c_str(),
               100.0 * p.at("fraction").get<double>(), p.at("step").get<long long>(),
-              p.at("steps").get<long long>(), job.at("attempts").get<int>(),
+              p.at("steps").get<long long>(), job.at("attempts").get<int>(), resumed.c_str(),
               job.at("name").get<std::string>().c_str());
 }
 
@@ -191,6 +186,20 @@ void add_token_option(CLI::App* cmd, RemoteOptions& o) {
 }
 
 }  // namespace
+
+void extend_job(const std::string& server, const std::string& token_file, const std::string& id,
+                std::int64_t steps, bool as_json) {
+  RemoteOptions o;
+  o.server = server;
+  o.token_file = token_file;
+  o.json = as_json;
+  try {
+    const json params = with_token({{"id", id}, {"steps", steps}}, o);
+    print(o, RpcClient(server_address(o.server)).call("job.extend", params));
+  } catch (const rpc::Error& e) {
+    report(e);
+  }
+}
 
 void add_remote_commands(CLI::App& app) {
   auto o = std::make_shared<RemoteOptions>();

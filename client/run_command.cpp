@@ -14,6 +14,7 @@
 #include "human_output.hpp"
 #include "interrupt.hpp"
 #include "progress_bar.hpp"
+#include "remote_commands.hpp"
 #include "run_files.hpp"
 #include "scene_file.hpp"
 
@@ -28,6 +29,8 @@ struct RunOptions {
   std::string out_dir;
   std::string checkpoint_every;
   std::int64_t extra_steps = 0;  // extend
+  std::string server;            // extend of a daemon's job
+  std::string token_file;
   bool json = false;
 };
 
@@ -210,6 +213,12 @@ void resume(const RunOptions& opts) {
 }
 
 void extend(const RunOptions& opts) {
+  if (!opts.server.empty()) {
+    extend_job(opts.server, opts.token_file, opts.out_dir, opts.extra_steps, opts.json);
+    return;
+  }
+  if (!std::filesystem::is_directory(opts.out_dir))
+    refuse(opts.out_dir + " is not a run directory (a job id needs --server)");
   const RunDirectory d = open_run_directory(opts.out_dir);
   if (!finished(d) || d.info.step < d.scene.run.steps) {
     const bool on_plateau = d.summary && d.summary->contains("plateau") &&
@@ -255,11 +264,14 @@ void add_resume_commands(CLI::App& app) {
   resume_cmd->add_flag("--json", opts->json, "Frames and summary as JSON lines");
   resume_cmd->callback([opts] { resume(*opts); });
 
-  CLI::App* extend_cmd =
-      app.add_subcommand("extend", "Run a finished `run --out DIR` M steps longer");
-  extend_cmd->add_option("dir", opts->out_dir, "The run's --out directory")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+  CLI::App* extend_cmd = app.add_subcommand(
+      "extend", "Run a finished `run --out DIR`, or with --server a succeeded job, M steps longer");
+  extend_cmd->add_option("target", opts->out_dir, "The run's --out directory, or a job id")
+      ->required();
+  extend_cmd->add_option("--server", opts->server,
+                         "grainstormd HOST:PORT: TARGET is a job id there (job.extend)");
+  extend_cmd->add_option("--token-file", opts->token_file,
+                         "File with the server's token (or $GRAINSTORM_TOKEN)");
   extend_cmd->add_option("--steps", opts->extra_steps, "Steps to add")
       ->required()
       ->check(CLI::PositiveNumber);

@@ -96,8 +96,9 @@ int serve(gs::Options& options) {
             << std::endl;
 
   const int signal = stop_signal.get_future().get();
-  spdlog::info("signal {}: stopping; running jobs stop at their next step and are re-queued",
-               signal);
+  spdlog::info(
+      "signal {}: stopping; running jobs stop at their next step, checkpointed, and are re-queued",
+      signal);
   listener->stop();
   jobs.stop();
   join(workers);

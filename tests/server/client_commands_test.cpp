@@ -71,6 +71,26 @@ TEST_F(ClientCommandsTest, ExitStatusFollowsTheJobAndErrorsAreReported) {
   EXPECT_NE(unknown.err.find("Unknown job"), std::string::npos) << unknown.err;
 }
 
+// `grainstorm extend ID --steps M --server ADDR` is job.extend; without --server it wants a run
+// directory.
+TEST_F(ClientCommandsTest, ExtendWithServerExtendsASucceededJob) {
+  start({"--workers", "1"});
+  const auto scene = scratch.write("scene.json", tiny_scene(5, 1000, 100).dump());
+  ASSERT_EQ(grainstorm({"submit", scene.string(), "--watch", "--id", "c-ext"}).exit_code, 0);
+  const auto extended = grainstorm({"extend", "c-ext", "--steps", "500"});
+  ASSERT_EQ(extended.exit_code, 0) << extended.err;
+  EXPECT_NE(extended.out.find("step 1000/1500"), std::string::npos) << extended.out;
+  EXPECT_EQ(grainstorm({"watch", "c-ext"}).exit_code, 0);
+  const auto result = json::parse(grainstorm({"result", "c-ext", "--json"}).out);
+  EXPECT_EQ(result.at("summary").at("steps"), 1500);
+  const auto again = grainstorm({"extend", "no-such-job", "--steps", "5"});
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.err.find("Unknown job"), std::string::npos) << again.err;
+  const auto local = cli_test::run(scratch, {"extend", "c-ext", "--steps", "5"});
+  EXPECT_EQ(local.exit_code, 2);
+  EXPECT_NE(local.err.find("a job id needs --server"), std::string::npos) << local.err;
+}
+
 TEST(ClientCommands, ANonListeningServerIsAClearError) {
   const cli_test::Scratch scratch;
   const auto out = cli_test::run(scratch, {"status", "x", "--server", "127.0.0.1:1"});
