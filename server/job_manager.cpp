@@ -274,8 +274,8 @@ JobRecord JobManager::extend(std::string_view id, std::int64_t steps) {
   }
   if (!extended)
     refuse(
-        "the job has no checkpoint to go on from (it was deleted meanwhile, or "
-        "it finished before checkpoints were kept)");
+        "the job is no longer a succeeded job with a checkpoint to go on from (extended or "
+        "deleted meanwhile, or it finished before checkpoints were kept)");
   queue_.push({job.id, job.priority, job.order});
   hub_.publish_state(job.id, JobState::queued, state_line(job.id, JobState::queued, ""));
   spdlog::info("job {} extended by {} steps to {}, queued", job.id, steps, old_steps + steps);

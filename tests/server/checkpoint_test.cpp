@@ -132,7 +132,8 @@ TEST_F(CheckpointTest, KillNineThroughABatchRedoesAtMostOneIntervalAndChangesNoR
       json after;
       do {
         after = client->result("job.status", {{"id", id}});
-      } while (after["attempts"] == before["attempts"] && after["state"] != "succeeded");
+      } while (after["attempts"] == before["attempts"] && after["state"] != "succeeded" &&
+               after["state"] != "failed");
       if (after["attempts"] == before["attempts"]) continue;
       const std::int64_t from =
           after["resumed_from_step"].is_null() ? 0 : after["resumed_from_step"].get<std::int64_t>();

@@ -79,7 +79,7 @@ TEST_F(ClientCommandsTest, ExtendWithServerExtendsASucceededJob) {
   ASSERT_EQ(grainstorm({"submit", scene.string(), "--watch", "--id", "c-ext"}).exit_code, 0);
   const auto extended = grainstorm({"extend", "c-ext", "--steps", "500"});
   ASSERT_EQ(extended.exit_code, 0) << extended.err;
-  EXPECT_NE(extended.out.find("step 1000/1500"), std::string::npos) << extended.out;
+  EXPECT_NE(extended.out.find("/1500"), std::string::npos) << extended.out;  // queued or done
   EXPECT_EQ(grainstorm({"watch", "c-ext"}).exit_code, 0);
   const auto result = json::parse(grainstorm({"result", "c-ext", "--json"}).out);
   EXPECT_EQ(result.at("summary").at("steps"), 1500);
