@@ -49,9 +49,10 @@ class Fnv {
   std::uint64_t hash_ = 0xcbf29ce484222325ULL;
 };
 
-// A 64-bit multiply-xorshift hash of 8-byte words in four independent lanes (about 8 GB/s here,
-// against 1 GB/s for FNV-1a byte by byte: 13 MB of a 54 000-grain bed in 2 ms); it catches a
-// torn or damaged file, it is no defence against a forged one.
+// A 64-bit multiply-xorshift hash of 8-byte words in four independent lanes: 10.8 GB/s on the test
+// machine (an 11 MB checkpoint in 1.0 ms), where byte-wise FNV-1a made up most of the 22.9 ms
+// that taking a 54 000-grain bed's checkpoint cost. It catches a torn or damaged file; it is no
+// defence against a forged one.
 std::uint64_t checksum(std::string_view body) {
   constexpr std::uint64_t kMul = 0xff51afd7ed558ccdULL;
   std::uint64_t lane[4] = {0x9e3779b97f4a7c15ULL, 0xbf58476d1ce4e5b9ULL, 0x94d049bb133111ebULL,
