@@ -183,18 +183,17 @@ void go_on(const RunOptions& opts, const RunDirectory& d, const Scene& scene) {
   } catch (const std::invalid_argument& e) {
     refuse(e.what());
   }
+  std::optional<CheckpointInterval> interval = opts.checkpoint_every.empty()
+                                                   ? recorded_interval(opts.out_dir)
+                                                   : parse_interval(opts.checkpoint_every);
+  if (!interval) interval = CheckpointInterval::parse(std::to_string(scene.output.every));
   std::optional<RunFiles> files;
   try {
     files.emplace(RunFiles::reopen(opts.out_dir, scene, d.info.frames));
   } catch (const std::runtime_error& e) {
     refuse(e.what());
   }
-  std::optional<CheckpointInterval> interval = recorded_interval(opts.out_dir);
-  if (!opts.checkpoint_every.empty()) {
-    interval = parse_interval(opts.checkpoint_every);
-    record_interval(opts.out_dir, *interval);
-  }
-  if (!interval) interval = CheckpointInterval::parse(std::to_string(scene.output.every));
+  if (!opts.checkpoint_every.empty()) record_interval(opts.out_dir, *interval);
   std::cerr << "grainstorm: " << opts.out_dir << ": going on from step " << d.info.step << " of "
             << scene.run.steps << '\n';
   execute(opts, *simulation, scene, &*files, std::move(interval));

@@ -134,6 +134,10 @@ TEST(CliCheckpoint, RefusalsExitTwoAndChangeNothing) {
   expect_refused(scratch.read("other/checkpoint.bin"), "another scene");
 
   scratch.write("res/checkpoint.bin", good);
+  EXPECT_EQ(run(scratch, {"extend", dir, "--steps", "500", "--checkpoint-every", "ten"}).exit_code,
+            2);
+  EXPECT_EQ(scratch.read("res/frames.jsonl"), frames);
+  EXPECT_EQ(scratch.read("res/summary.json"), summary);
   EXPECT_EQ(run(scratch, {"run", file.string(), "--checkpoint-every", "10"}).exit_code, 2);
   EXPECT_EQ(
       run(scratch, {"run", file.string(), "--out", dir, "--checkpoint-every", "ten"}).exit_code, 2);
