@@ -34,7 +34,7 @@ if(TARGET grainstormd)
                               ${PROJECT_SOURCE_DIR}/tests/server/store_probe.cpp)
   target_include_directories(hostile_load PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
   target_compile_definitions(hostile_load PRIVATE GRAINSTORMD="$<TARGET_FILE:grainstormd>")
-  target_link_libraries(hostile_load PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3
+  target_link_libraries(hostile_load PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 PkgConfig::LIBPQ
                                              Threads::Threads grainstorm_warnings)
   add_dependencies(hostile_load grainstormd)
 endif()

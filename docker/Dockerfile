@@ -15,6 +15,7 @@ FROM debian:bookworm-slim AS runtime
 # Only the shared libraries the two binaries link (ldd build/release/server/grainstormd).
 RUN apt-get update -qq \
     && apt-get install -y -qq --no-install-recommends libspdlog1.10 libfmt9 libsqlite3-0 \
+       libpq5 \
     && rm -rf /var/lib/apt/lists/* \
     && groupadd --system grainstorm \
     && useradd --system --gid grainstorm --home-dir /var/lib/grainstorm --create-home grainstorm

@@ -18,10 +18,10 @@
 #include "grainstorm/protocol/json_text.hpp"
 #include "job_manager.hpp"
 #include "job_queue.hpp"
-#include "job_store.hpp"
 #include "line_framer.hpp"
 #include "methods.hpp"
 #include "options.hpp"
+#include "sqlite_store.hpp"
 
 namespace {
 
@@ -65,7 +65,7 @@ struct Daemon {
 
   std::filesystem::path dir;
   gs::Options options;
-  gs::JobStore store;
+  gs::SqliteStore store;
   gs::FrameHub hub;
   gs::JobQueue queue;
   gs::JobManager jobs;

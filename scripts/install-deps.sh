@@ -2,10 +2,11 @@
 # Installs the Debian packages grainstorm builds with (Debian bookworm). Safe to rerun; the Docker
 # build stage runs this same script.
 set -euo pipefail
-# clang and libclang-rt-dev (libFuzzer, the sanitizers' runtimes for clang) build the fuzzers.
+# clang and libclang-rt-dev (libFuzzer, the sanitizers' runtimes for clang) build the fuzzers;
+# postgresql is the server the fleet tests start in a temporary directory.
 packages=(cmake ninja-build g++ libboost-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev
-          libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libsqlite3-dev clang
-          libclang-rt-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libsqlite3-dev libpq-dev pkgconf
+          clang libclang-rt-dev postgresql)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,11 +2,14 @@
 find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET GLOBAL libpq)
 
 # The daemon without its sockets (store, jobs, dispatch, methods), and with them (sessions, the
 # listener): the fuzzers need only the first.
 add_library(grainstorm_rpc STATIC
   dispatcher.cpp
+  fleet.cpp
   frame_hub.cpp
   job.cpp
   job_manager.cpp
@@ -19,12 +22,15 @@ add_library(grainstorm_rpc STATIC
   notifications.cpp
   options.cpp
   params.cpp
+  postgres.cpp
+  postgres_store.cpp
   rpc_errors.cpp
-  sqlite.cpp)
+  sqlite.cpp
+  sqlite_store.cpp)
 target_include_directories(grainstorm_rpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(grainstorm_rpc PUBLIC GRAINSTORM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(grainstorm_rpc
-  PUBLIC grainstorm_protocol spdlog::spdlog SQLite::SQLite3 CLI11::CLI11 Threads::Threads
+  PUBLIC grainstorm_protocol spdlog::spdlog SQLite::SQLite3 PkgConfig::LIBPQ CLI11::CLI11 Threads::Threads
   PRIVATE grainstorm_warnings)
 
 add_library(grainstorm_server STATIC listener.cpp session.cpp)

@@ -45,6 +45,11 @@ void FrameHub::publish_state(const std::string& job_id, JobState state, const Sh
   for (const auto& sink : sinks_of(job_id, is_terminal(state))) sink->on_state(job_id, state, line);
 }
 
+bool FrameHub::watched(const std::string& job_id) const {
+  std::lock_guard lock(mutex_);
+  return sinks_.contains(job_id);
+}
+
 std::size_t FrameHub::watchers() const {
   std::lock_guard lock(mutex_);
   std::size_t n = 0;

@@ -32,6 +32,7 @@ class FrameHub {
   void publish_state(const std::string& job_id, JobState state, const SharedLine& line);
 
   std::size_t watchers() const;
+  bool watched(const std::string& job_id) const;
 
  private:
   // Live sinks of a job; expired ones are pruned on the way.

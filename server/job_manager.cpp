@@ -55,20 +55,30 @@ class JobManager::Hooks final : public RunHooks {
   // cancelled or the daemon stops is dropped: the run stops at its next step anyway.
   void on_frame(std::int64_t seq, std::int64_t step, std::string frame_json) override {
     const auto store = [&] { manager_.store_.add_frame(id_, seq, step, frame_json); };
-    if (!manager_.persist(id_, JobState::running, store, [this] { return should_stop(); })) return;
+    if (!persist(store)) return;
     manager_.hub_.publish_frame(id_, seq, frame_line(id_, frame_json));
   }
-  bool should_stop() override { return running_.cancel || manager_.stopping_; }
+  bool should_stop() override { return running_.cancel || running_.lost || manager_.stopping_; }
 
   bool checkpoint_due(std::int64_t step) override { return interval_.due(step); }
   // Stored after the frames it counts (each committed before it was streamed), so that the
   // store never holds a checkpoint ahead of its frames.
   void on_checkpoint(JobCheckpoint c) override {
-    const auto store = [&] { manager_.store_.save_checkpoint(id_, c.step, c.frames, c.body); };
-    manager_.persist(id_, JobState::running, store, [this] { return should_stop(); });
+    persist([&] { manager_.store_.save_checkpoint(id_, c.step, c.frames, c.body); });
   }
 
  private:
+  // A write the fleet's store refuses because the job is another daemon's now stops the run.
+  bool persist(const std::function<void()>& write) {
+    try {
+      return manager_.persist(id_, JobState::running, write, [this] { return should_stop(); });
+    } catch (const LeaseLost& e) {
+      spdlog::warn("{}; it stops here", e.what());
+      running_.lost = true;
+      return false;
+    }
+  }
+
   JobManager& manager_;
   std::string id_;
   Running& running_;
@@ -76,13 +86,8 @@ class JobManager::Hooks final : public RunHooks {
 };
 
 JobManager::JobManager(JobStore& store, FrameHub& hub, JobQueue& queue, JobLimits limits,
-                       JobPolicy policy)
-    : store_(store),
-      hub_(hub),
-      queue_(queue),
-      limits_(limits),
-      policy_(policy),
-      next_order_(store.next_order()) {}
+                       JobPolicy policy, Fleet* fleet)
+    : store_(store), hub_(hub), queue_(queue), limits_(limits), policy_(policy), fleet_(fleet) {}
 
 // A store that cannot record the recovery still comes up: its jobs are queued from what it says,
 // and the first write that finds room records them as they go.
@@ -94,6 +99,10 @@ void JobManager::recover() {
     }
   } catch (const StoreUnwritable& e) {
     spdlog::error("cannot record the recovery ({}); queuing the unfinished jobs anyway", e.what());
+  }
+  if (fleet_) {
+    apply_retention();
+    return;
   }
   const auto jobs = store_.unfinished();
   for (const JobRecord& job : jobs) queue_.restore({job.id, job.priority, job.order});
@@ -131,20 +140,32 @@ JobManager::Submission JobManager::submit(const json& scene, int priority,
   } else {
     job.id = new_id();
   }
-  // Only submissions push, and they hold submit_mutex_, so the room found here is still there.
-  if (queue_.size() >= queue_.capacity()) {
-    throw JobError(JobError::Kind::queue_full,
-                   "the queue holds its limit of " + std::to_string(queue_.capacity()) + " jobs");
-  }
-  job.order = next_order_++;
+  check_room();
   try {
-    store_.insert(job);
+    job.order = store_.insert(job);
   } catch (const StoreUnwritable& e) {
     throw store_unwritable(e, "nothing was queued");
   }
-  queue_.push({job.id, job.priority, job.order});
+  if (fleet_) {
+    fleet_->wake();
+  } else {
+    queue_.push({job.id, job.priority, job.order});
+  }
   spdlog::info("job {} queued ({}, priority {})", job.id, job.name, job.priority);
   return {std::move(job), true};
+}
+
+// Only submissions and extensions push, and they hold submit_mutex_, so the room found here is
+// still there; in a fleet other daemons may push too, so the limit holds within a few jobs.
+void JobManager::check_room() const {
+  if (queued() >= queue_.capacity()) {
+    throw JobError(JobError::Kind::queue_full,
+                   "the queue holds its limit of " + std::to_string(queue_.capacity()) + " jobs");
+  }
+}
+
+std::size_t JobManager::queued() const {
+  return fleet_ ? static_cast<std::size_t>(store_.count(JobState::queued)) : queue_.size();
 }
 
 JobRecord JobManager::make_record(const json& scene, int priority, std::string id) const {
@@ -199,6 +220,7 @@ JobRecord JobManager::result(std::string_view id) const {
 JobRecord JobManager::cancel(std::string_view id) {
   const JobRecord job = get(id);
   if (is_terminal(job.state)) return job;
+  if (fleet_) return cancel_in_fleet(job);
   // Out of the queue before the store says cancelled, so that no worker starts it meanwhile; back
   // in its place if the store cannot say so, so that it still runs.
   if (const auto queued = queue_.take(id)) {
@@ -219,6 +241,24 @@ JobRecord JobManager::cancel(std::string_view id) {
     if (const auto it = running_.find(id); it != running_.end()) it->second->cancel = true;
   }
   return get(id);
+}
+
+// The store cancels a queued job, or asks the daemon running it to stop (its tender hears it).
+JobRecord JobManager::cancel_in_fleet(const JobRecord& job) {
+  PostgresStore::CancelOutcome outcome{};
+  try {
+    outcome = fleet_->store().cancel(job.id, unix_now(), policy_.keep_finished);
+  } catch (const StoreUnwritable& e) {
+    throw store_unwritable(e, "the job was not cancelled");
+  }
+  if (outcome == PostgresStore::CancelOutcome::cancelled) {
+    hub_.publish_state(job.id, JobState::cancelled, state_line(job.id, JobState::cancelled, ""));
+    spdlog::info("job {} cancelled while queued", job.id);
+  } else if (outcome == PostgresStore::CancelOutcome::requested) {
+    std::lock_guard lock(running_mutex_);
+    if (const auto it = running_.find(job.id); it != running_.end()) it->second->cancel = true;
+  }
+  return get(job.id);
 }
 
 void JobManager::remove(std::string_view id) {
@@ -262,10 +302,7 @@ JobRecord JobManager::extend(std::string_view id, std::int64_t steps) {
   const std::string longer = protocol::to_json(validate(scene)).dump();
 
   std::lock_guard lock(submit_mutex_);
-  if (queue_.size() >= queue_.capacity()) {
-    throw JobError(JobError::Kind::queue_full,
-                   "the queue holds its limit of " + std::to_string(queue_.capacity()) + " jobs");
-  }
+  check_room();
   bool extended = false;
   try {
     extended = store_.extend(job.id, longer, old_steps + steps);
@@ -276,7 +313,11 @@ JobRecord JobManager::extend(std::string_view id, std::int64_t steps) {
     refuse(
         "the job is no longer a succeeded job with a checkpoint to go on from (extended or "
         "deleted meanwhile, or it finished before checkpoints were kept)");
-  queue_.push({job.id, job.priority, job.order});
+  if (fleet_) {
+    fleet_->wake();
+  } else {
+    queue_.push({job.id, job.priority, job.order});
+  }
   hub_.publish_state(job.id, JobState::queued, state_line(job.id, JobState::queued, ""));
   spdlog::info("job {} extended by {} steps to {}, queued", job.id, steps, old_steps + steps);
   return get(id);
@@ -295,18 +336,36 @@ SharedLine JobManager::pause_notice(std::string_view id) const {
 }
 
 void JobManager::work() {
+  if (fleet_) {
+    work_claims();
+    return;
+  }
   std::shared_ptr<Running> running;
   while (auto job = queue_.pop([&](const QueuedJob& j) { running = claim(j); })) {
-    try {
-      run(*job, *running);
-    } catch (const std::exception& e) {
-      fail(job->id, e.what());
-    } catch (...) {
-      fail(job->id, "the run threw something that is not a std::exception");
-    }
-    std::lock_guard lock(running_mutex_);
-    running_.erase(job->id);
+    run_guarded(job->id, [&] { run(*job, *running); });
   }
+}
+
+// In a fleet the store's claim starts the job, so the run goes on from there.
+void JobManager::work_claims() {
+  while (auto claimed = fleet_->next_claim([this] { return stopping_.load(); })) {
+    const std::shared_ptr<Running> running = claim({claimed->id});
+    run_guarded(claimed->id, [&] { run_started(claimed->id, claimed->from, *running); });
+  }
+}
+
+void JobManager::run_guarded(const std::string& id, const std::function<void()>& run) {
+  try {
+    run();
+  } catch (const LeaseLost& e) {
+    spdlog::warn("{}; this daemon stopped it", e.what());
+  } catch (const std::exception& e) {
+    fail(id, e.what());
+  } catch (...) {
+    fail(id, "the run threw something that is not a std::exception");
+  }
+  std::lock_guard lock(running_mutex_);
+  running_.erase(id);
 }
 
 std::shared_ptr<JobManager::Running> JobManager::claim(const QueuedJob& job) {
@@ -317,17 +376,24 @@ std::shared_ptr<JobManager::Running> JobManager::claim(const QueuedJob& job) {
 }
 
 void JobManager::run(const QueuedJob& queued, Running& running) {
-  const JobRecord job = get_with_texts(queued.id);
   const auto stopping = [this] { return stopping_.load(); };
   // Not started before the daemon stops: still queued in the store, the next start runs it.
   std::optional<JobCheckpoint> from;
-  const auto start = [&] { from = store_.start(job.id, unix_now()); };
-  if (!persist(job.id, JobState::queued, start, stopping)) return;
+  const auto start = [&] { from = store_.start(queued.id, unix_now()); };
+  if (!persist(queued.id, JobState::queued, start, stopping)) return;
+  run_started(queued.id, from, running);
+}
+
+void JobManager::run_started(const std::string& id, const std::optional<JobCheckpoint>& from,
+                             Running& running) {
+  const JobRecord job = get_with_texts(id);
+  const auto stopping = [this] { return stopping_.load(); };
   hub_.publish_state(job.id, JobState::running, state_line(job.id, JobState::running, ""));
-  spdlog::info("job {} running (attempt {}{})", job.id, job.attempts + 1,
+  spdlog::info("job {} running (attempt {}{})", job.id, job.attempts,
                from ? ", from step " + std::to_string(from->step) : std::string());
   Hooks hooks(*this, job.id, running);
   const RunOutcome outcome = run_scene(job.scene, hooks, from);
+  if (running.lost) return;
   switch (outcome.end) {
     case RunOutcome::End::completed:
       finish(job.id, JobState::succeeded, "", outcome.summary, outcome.last);
@@ -427,6 +493,22 @@ void JobManager::log_pruned(std::int64_t pruned) const {
 void JobManager::stop() {
   stopping_ = true;
   queue_.close();
+  if (fleet_) fleet_->wake();
+}
+
+Fleet::Local JobManager::fleet_local() {
+  const auto flag = [this](const std::string& id, std::atomic<bool> Running::*which) {
+    std::lock_guard lock(running_mutex_);
+    if (const auto it = running_.find(id); it != running_.end()) (*it->second).*which = true;
+  };
+  return {[this] {
+            std::lock_guard lock(running_mutex_);
+            std::vector<std::string> ids;
+            for (const auto& [id, running] : running_) ids.push_back(id);
+            return ids;
+          },
+          [flag](const std::string& id) { flag(id, &Running::cancel); },
+          [flag](const std::string& id) { flag(id, &Running::lost); }};
 }
 
 std::size_t JobManager::running() const {

@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include "fleet.hpp"
 #include "frame_hub.hpp"
 #include "grainstorm/scene.hpp"
 #include "job.hpp"
@@ -47,7 +48,9 @@ struct JobPolicy {
 
 class JobManager {
  public:
-  JobManager(JobStore& store, FrameHub& hub, JobQueue& queue, JobLimits limits, JobPolicy policy);
+  // With a fleet the queue is the shared store's and `queue` only sets its capacity.
+  JobManager(JobStore& store, FrameHub& hub, JobQueue& queue, JobLimits limits, JobPolicy policy,
+             Fleet* fleet = nullptr);
 
   // Queues what the store holds as queued and what a dead daemon left running (failing those
   // that reached max_crashes), and applies the retention.
@@ -90,7 +93,9 @@ class JobManager {
   void stop();
 
   std::size_t running() const;
-  std::size_t queued() const { return queue_.size(); }
+  std::size_t queued() const;
+  // The fleet's view of this daemon's running jobs.
+  Fleet::Local fleet_local();
 
   JobStore& store() const { return store_; }
   FrameHub& hub() const { return hub_; }
@@ -98,6 +103,7 @@ class JobManager {
  private:
   struct Running {
     std::atomic<bool> cancel{false};
+    std::atomic<bool> lost{false};      // another daemon holds the job now
     std::optional<std::string> paused;  // guarded by running_mutex_, as is pause_notice
     SharedLine pause_notice;
   };
@@ -106,7 +112,13 @@ class JobManager {
   JobRecord make_record(const nlohmann::json& scene, int priority, std::string id) const;
   std::string new_id();
   std::shared_ptr<Running> claim(const QueuedJob& job);
+  void work_claims();
+  void run_guarded(const std::string& id, const std::function<void()>& run);
   void run(const QueuedJob& job, Running& running);
+  void run_started(const std::string& id, const std::optional<JobCheckpoint>& from,
+                   Running& running);
+  JobRecord cancel_in_fleet(const JobRecord& job);
+  void check_room() const;
   void finish(const std::string& id, JobState state, const std::string& error,
               const std::string& summary, const std::optional<JobCheckpoint>& last = std::nullopt);
   void fail(const std::string& id, const std::string& why);
@@ -123,8 +135,8 @@ class JobManager {
   JobQueue& queue_;
   const JobLimits limits_;
   const JobPolicy policy_;
+  Fleet* const fleet_;
   std::atomic<bool> stopping_{false};
-  std::atomic<std::int64_t> next_order_;
   std::mutex submit_mutex_;  // makes "is this id taken? insert it" one step
   mutable std::mutex running_mutex_;
   std::map<std::string, std::shared_ptr<Running>, std::less<>> running_;

@@ -2,6 +2,7 @@
 // runs until SIGTERM or SIGINT.
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/address.hpp>
@@ -15,13 +16,15 @@
 #include <vector>
 
 #include "dispatcher.hpp"
+#include "fleet.hpp"
 #include "frame_hub.hpp"
 #include "job_manager.hpp"
 #include "job_queue.hpp"
-#include "job_store.hpp"
 #include "listener.hpp"
 #include "methods.hpp"
 #include "options.hpp"
+#include "postgres_store.hpp"
+#include "sqlite_store.hpp"
 
 namespace {
 
@@ -44,16 +47,48 @@ void join(std::vector<std::thread>& threads) {
   for (auto& t : threads) t.join();
 }
 
+// This daemon's name on the jobs it claims in a fleet: --name, or its host and --data directory.
+std::string fleet_name(const gs::Options& options) {
+  if (!options.name.empty()) return options.name;
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return std::string(host) + ":" +
+         std::filesystem::absolute(options.data).lexically_normal().string();
+}
+
+std::unique_ptr<gs::JobStore> open_store(const gs::Options& options) {
+  if (!options.store_url.empty()) {
+    return std::make_unique<gs::PostgresStore>(options.store_url, fleet_name(options),
+                                               options.lease_seconds);
+  }
+  std::filesystem::create_directories(options.data);
+  return std::make_unique<gs::SqliteStore>(options.data, options.store);
+}
+
+// A heartbeat several times a lease, and at least every second: a cancel a NOTIFY missed is seen
+// within one.
+std::chrono::milliseconds heartbeat(double lease_seconds) {
+  return std::chrono::milliseconds(
+      static_cast<long>(std::min(1000.0, lease_seconds * 1000.0 / 3.0)));
+}
+
 int serve(gs::Options& options) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   if (options.workers == 0) options.workers = cores;
   if (options.jobs.max_threads == 0) options.jobs.max_threads = cores;
-  std::filesystem::create_directories(options.data);
-  gs::JobStore store(options.data, options.store);
+  const std::unique_ptr<gs::JobStore> store = open_store(options);
   gs::FrameHub hub;
   gs::JobQueue queue(options.queue_capacity);
-  gs::JobManager jobs(store, hub, queue, options.jobs, options.policy);
+  std::optional<gs::Fleet> fleet;
+  if (auto* shared = dynamic_cast<gs::PostgresStore*>(store.get())) {
+    fleet.emplace(*shared, hub,
+                  gs::FleetOptions{options.policy.max_crashes, heartbeat(options.lease_seconds)});
+    spdlog::info("a fleet store (PostgreSQL): claims as {}, lease {} s", shared->owner(),
+                 options.lease_seconds);
+  }
+  gs::JobManager jobs(*store, hub, queue, options.jobs, options.policy, fleet ? &*fleet : nullptr);
   jobs.recover();
+  if (fleet) fleet->start(jobs.fleet_local());
 
   asio::io_context io;
   const asio::ip::tcp::endpoint endpoint(asio::ip::make_address(options.listen), options.port);
@@ -77,9 +112,11 @@ int serve(gs::Options& options) {
   asio::thread_pool bulk_lane(1);
   asio::thread_pool write_lane(1);  // writes wait for the store one at a time anyway
   const gs::Session::Pools pools{request_pool, bulk_lane, write_lane};
-  listener = std::make_shared<gs::Listener>(io, pools, endpoint, dispatcher, jobs, options.session,
-                                            options.max_connections);
-  listener->start();
+  if (!options.no_listen) {
+    listener = std::make_shared<gs::Listener>(io, pools, endpoint, dispatcher, jobs,
+                                              options.session, options.max_connections);
+    listener->start();
+  }
 
   std::promise<int> stop_signal;
   asio::signal_set signals(io, SIGTERM, SIGINT);
@@ -89,19 +126,25 @@ int serve(gs::Options& options) {
 
   auto workers = start_threads(options.workers, [&jobs] { jobs.work(); });
   auto io_threads = start_threads(options.io_threads, [&io] { io.run(); });
-  spdlog::info("listening on {}:{} with {} worker(s), data in {}", options.listen, listener->port(),
-               options.workers, options.data);
-  // Tests and scripts that ask for --port 0 read the chosen port from this line.
-  std::cout << "grainstormd listening on " << options.listen << ":" << listener->port()
-            << std::endl;
+  if (listener) {
+    spdlog::info("listening on {}:{} with {} worker(s), store {}", options.listen, listener->port(),
+                 options.workers, options.store_url.empty() ? options.data : "PostgreSQL");
+    // Tests and scripts that ask for --port 0 read the chosen port from this line.
+    std::cout << "grainstormd listening on " << options.listen << ":" << listener->port()
+              << std::endl;
+  } else {
+    spdlog::info("working with {} worker(s), no port open (--no-listen)", options.workers);
+    std::cout << "grainstormd working, not listening" << std::endl;
+  }
 
   const int signal = stop_signal.get_future().get();
   spdlog::info(
       "signal {}: stopping; running jobs stop at their next step, checkpointed, and are re-queued",
       signal);
-  listener->stop();
+  if (listener) listener->stop();
   jobs.stop();
   join(workers);
+  if (fleet) fleet->stop();
   io.stop();
   join(io_threads);
   request_pool.join();

@@ -116,6 +116,24 @@ void add_options(CLI::App& app, Options& o) {
                                                      {"full", StoreOptions::Check::full},
                                                      {"none", StoreOptions::Check::none}}))
       ->default_str("quick");
+  app.add_option("--store", o.store_url,
+                 "postgresql://... : a PostgreSQL job store shared with other daemons (a fleet); "
+                 "empty: SQLite in --data")
+      ->check([](const std::string& url) {
+        return url.empty() || url.starts_with("postgresql://") || url.starts_with("postgres://")
+                   ? std::string()
+                   : std::string("expected a postgresql:// URI");
+      });
+  app.add_option("--lease", o.lease_seconds,
+                 "Seconds a fleet daemon's claim on a job holds without a heartbeat; a job whose "
+                 "daemon died runs again elsewhere after it")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->capture_default_str();
+  app.add_option("--name", o.name,
+                 "This daemon's name in a fleet, unique among its live daemons (default: "
+                 "HOST:DATA); a daemon started under a name takes over the jobs it left running");
+  app.add_flag("--no-listen", o.no_listen,
+               "Open no port: a worker of a fleet that other daemons answer clients for");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();

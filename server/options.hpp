@@ -27,6 +27,12 @@ struct Options {
   JobLimits jobs;
   JobPolicy policy;
   StoreOptions store;
+  // Empty: SQLite in `data`; postgresql://...: a PostgreSQL database (libpq's connection URI),
+  // which several daemons may share.
+  std::string store_url;
+  double lease_seconds = 10.0;  // with a PostgreSQL store
+  std::string name;             // in a fleet; empty: HOST:DATA
+  bool no_listen = false;
   std::string log_level = "info";
 };
 

@@ -28,11 +28,26 @@ add_executable(server_daemon_tests
   client_commands_test.cpp
   crash_classes_test.cpp
   starvation_test.cpp
-  checkpoint_test.cpp)
+  checkpoint_test.cpp
+  fleet_test.cpp)
 target_include_directories(server_daemon_tests PRIVATE ../cli)
 target_compile_definitions(server_daemon_tests PRIVATE
   GRAINSTORMD="$<TARGET_FILE:grainstormd>" GRAINSTORM_CLI="$<TARGET_FILE:grainstorm>")
 target_link_libraries(server_daemon_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main
-                      SQLite::SQLite3 Threads::Threads grainstorm_warnings)
+                      SQLite::SQLite3 PkgConfig::LIBPQ Threads::Threads grainstorm_warnings)
 add_dependencies(server_daemon_tests grainstormd grainstorm)
+# The daemons on SQLite (the fleet tests skip), and every test again with each daemon on a
+# database of its own in a throwaway PostgreSQL cluster that the `postgres` fixture starts (as an
+# unprivileged user, on a Unix socket in a short path of its own) and removes.
 gtest_discover_tests(server_daemon_tests PROPERTIES LABELS server TIMEOUT 300)
+string(MD5 cluster_tag "${CMAKE_BINARY_DIR}")
+string(SUBSTRING "${cluster_tag}" 0 10 cluster_tag)
+set(pg_cluster "/tmp/grainstorm-pg-${cluster_tag}")
+set(pg_script "${PROJECT_SOURCE_DIR}/scripts/pg-test-cluster.sh")
+add_test(NAME postgres.cluster_start COMMAND ${pg_script} start ${pg_cluster})
+add_test(NAME postgres.cluster_stop COMMAND ${pg_script} stop ${pg_cluster})
+set_tests_properties(postgres.cluster_start PROPERTIES FIXTURES_SETUP postgres LABELS postgres)
+set_tests_properties(postgres.cluster_stop PROPERTIES FIXTURES_CLEANUP postgres LABELS postgres)
+gtest_discover_tests(server_daemon_tests TEST_PREFIX postgres.
+  PROPERTIES LABELS postgres TIMEOUT 300 FIXTURES_REQUIRED postgres
+             ENVIRONMENT GRAINSTORM_TEST_PG_HOST=${pg_cluster})

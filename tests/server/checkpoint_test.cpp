@@ -2,16 +2,16 @@
 // checkpoint interval of each running job's work and changes no result (each equals
 // `grainstorm run`, bit for bit); job.extend runs a succeeded job longer, equal to one run of the
 // summed length; a damaged checkpoint fails its job with the reason and touches nothing else.
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <iostream>
 #include <map>
 #include <random>
 
-#include "cli_process.hpp"
 #include "daemon_fixture.hpp"
+#include "local_run.hpp"
 #include "store_probe.hpp"
+#include "test_scene.hpp"
 
 namespace grainstorm::server_test {
 namespace {
@@ -20,58 +20,9 @@ using nlohmann::json;
 
 constexpr std::int64_t kInterval = 600;  // steps between checkpoints (--checkpoint-every)
 
-// Walls, the vibrating floor, charging, the field and levitation removal, a frame every 200 steps.
-json batch_scene(std::uint64_t seed, std::int64_t steps) {
-  return {{"name", "batch-" + std::to_string(seed)},
-          {"seed", seed},
-          {"box", {{"x", 5}, {"y", 5}, {"sides", "walls"}}},
-          {"grains", {{"count", 60}}},
-          {"effects",
-           {{"gravity", json::object()},
-            {"vibrating_floor", json::object()},
-            {"charging", json::object()},
-            {"field", {{"levitation_charge", 3}}},
-            {"levitation_removal", json::object()}}},
-          {"run", {{"steps", steps}, {"warmup_steps", steps / 4}}},
-          {"output", {{"every", 200}}}};
-}
-
-json without_wall_time(json summary) {
-  summary.erase("wall_seconds");
-  summary.erase("particle_steps_per_second");
-  return summary;
-}
-
-// `grainstorm run` of a scene: its frames and its summary.
-struct LocalRun {
-  std::vector<json> frames;
-  json summary;
-};
-
 class CheckpointTest : public DaemonTest {
  protected:
-  LocalRun run_locally(const json& scene) {
-    const auto file = scratch.write(scene.at("name").get<std::string>() + ".json", scene.dump());
-    const auto o = cli_test::run(scratch, {"run", file.string(), "--json"});
-    EXPECT_EQ(o.exit_code, 0) << o.err;
-    LocalRun local;
-    for (const std::string& line : cli_test::lines(o.out))
-      local.frames.push_back(json::parse(line));
-    local.summary = without_wall_time(local.frames.back().at("summary"));
-    local.frames.pop_back();
-    return local;
-  }
-
-  // The daemon's frames and summary of a succeeded job equal the local run's.
-  void expect_same_as_local(RpcSocket& client, const std::string& id, const LocalRun& local) {
-    const json result = client.result("job.result", {{"id", id}});
-    ASSERT_EQ(result.at("state"), "succeeded") << id << ": " << result.dump();
-    EXPECT_EQ(without_wall_time(result.at("summary")), local.summary) << id;
-    const Stream stored = watch_to_end(client, id);
-    ASSERT_EQ(stored.frames.size(), local.frames.size()) << id;
-    for (std::size_t i = 0; i < stored.frames.size(); ++i)
-      ASSERT_EQ(stored.frames[i], local.frames[i]) << id << " frame " << i;
-  }
+  LocalRun run_locally(const json& scene) { return server_test::run_locally(scratch, scene); }
 
   cli_test::Scratch scratch;
 };
@@ -186,39 +137,6 @@ TEST_F(CheckpointTest, ExtendOfASucceededJobEqualsTheRunOfTheSummedLength) {
             std::string::npos);
 }
 
-// Overwrites a job's checkpoint in the store with `body`.
-void replace_checkpoint(const std::filesystem::path& db, const std::string& id,
-                        const std::string& body) {
-  sqlite3* handle = nullptr;
-  ASSERT_EQ(sqlite3_open(db.c_str(), &handle), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(handle, "UPDATE checkpoints SET body = ? WHERE job_id = ?", -1, &st,
-                               nullptr),
-            SQLITE_OK);
-  sqlite3_bind_blob(st, 1, body.data(), static_cast<int>(body.size()), SQLITE_TRANSIENT);
-  sqlite3_bind_text(st, 2, id.c_str(), -1, SQLITE_TRANSIENT);
-  EXPECT_EQ(sqlite3_step(st), SQLITE_DONE);
-  EXPECT_EQ(sqlite3_changes(handle), 1);
-  sqlite3_finalize(st);
-  sqlite3_close(handle);
-}
-
-std::string read_checkpoint(const std::filesystem::path& db, const std::string& id) {
-  sqlite3* handle = nullptr;
-  EXPECT_EQ(sqlite3_open(db.c_str(), &handle), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(handle, "SELECT body FROM checkpoints WHERE job_id = ?", -1, &st, nullptr);
-  sqlite3_bind_text(st, 1, id.c_str(), -1, SQLITE_TRANSIENT);
-  std::string body;
-  if (sqlite3_step(st) == SQLITE_ROW) {
-    body.assign(static_cast<const char*>(sqlite3_column_blob(st, 0)),
-                static_cast<std::size_t>(sqlite3_column_bytes(st, 0)));
-  }
-  sqlite3_finalize(st);
-  sqlite3_close(handle);
-  return body;
-}
-
 TEST_F(CheckpointTest, ADamagedCheckpointFailsItsJobWithTheReasonAndTouchesNothingElse) {
   start({"--workers", "1", "--checkpoint-every", "1000"});
   auto client = connect();
@@ -231,10 +149,10 @@ TEST_F(CheckpointTest, ADamagedCheckpointFailsItsJobWithTheReasonAndTouchesNothi
   client.reset();
   daemon->kill9();
 
-  std::string checkpoint = read_checkpoint(store_file(), victim);
+  std::string checkpoint = read_checkpoint(tmp.path() / "data", victim);
   ASSERT_GT(checkpoint.size(), 56u);
   checkpoint[checkpoint.size() / 2] ^= 0x40;
-  replace_checkpoint(store_file(), victim, checkpoint);
+  replace_checkpoint(tmp.path() / "data", victim, checkpoint);
   start({"--workers", "1"});
   client = connect();
   const json failed = wait_for_state(*client, victim, "failed");
@@ -242,7 +160,7 @@ TEST_F(CheckpointTest, ADamagedCheckpointFailsItsJobWithTheReasonAndTouchesNothi
   EXPECT_EQ(client->result("job.result", {{"id", done}}), done_result);
   const Stream after = watch_to_end(*client, done);
   EXPECT_EQ(after.frames, before.frames);
-  EXPECT_EQ(integrity_check(store_file()), "ok");
+  EXPECT_EQ(store_check(), "ok");
 }
 
 }  // namespace

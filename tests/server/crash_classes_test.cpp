@@ -33,7 +33,7 @@ class CrashClassTest : public DaemonTest {
   void expect_survived(Bystander& bystander) {
     EXPECT_EQ(connect()->result("server.info").value("name", ""), "grainstormd");
     bystander.expect_streaming();
-    EXPECT_EQ(integrity_check(store_file()), "ok");
+    EXPECT_EQ(store_check(), "ok");
   }
 };
 
@@ -154,6 +154,7 @@ TEST_F(CrashClassTest, AJobTheDaemonDiesUnderIsFailedAtMaxCrashesAndRestartsCome
 
 // --store-max-bytes makes SQLite answer SQLITE_FULL exactly as a full disk does.
 TEST_F(CrashClassTest, AFullStorePausesJobsRefusesSubmitsServesReadsAndRecovers) {
+  if (postgres_host()) GTEST_SKIP() << "SQLite's --store-max-bytes";
   start({"--workers", "1", "--store-max-bytes", "3145728"});
   auto client = connect();
   // A finished job whose frames (40 of ~40 KB) take half the store ...
@@ -215,7 +216,7 @@ TEST_F(CrashClassTest, AFullStorePausesJobsRefusesSubmitsServesReadsAndRecovers)
   for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(frames[i], json::parse(lines[i]));
   wait_for_state(*client, small, "succeeded");
   EXPECT_TRUE(client->result("server.info").at("store").at("writable").get<bool>());
-  EXPECT_EQ(integrity_check(store_file()), "ok");
+  EXPECT_EQ(store_check(), "ok");
   Bystander bystander(daemon->port());
   expect_survived(bystander);
   bystander.finish();
@@ -224,6 +225,7 @@ TEST_F(CrashClassTest, AFullStorePausesJobsRefusesSubmitsServesReadsAndRecovers)
 // Another process holding the store's lock past SQLite's busy timeout: the cancel of a queued job
 // cannot be recorded, so the job must stay queued (and run later), not vanish from the queue.
 TEST_F(CrashClassTest, ACancelTheStoreCannotRecordLeavesTheJobQueuedAndItRunsLater) {
+  if (postgres_host()) GTEST_SKIP() << "SQLite's file lock";
   start({"--workers", "1"});
   Bystander bystander(daemon->port());  // holds the only worker
   auto client = connect();
@@ -241,10 +243,11 @@ TEST_F(CrashClassTest, ACancelTheStoreCannotRecordLeavesTheJobQueuedAndItRunsLat
   bystander.expect_streaming();  // paused while the store was locked, and going on
   bystander.finish();            // frees the worker for the queued job
   wait_for_state(*client, queued, "succeeded");
-  EXPECT_EQ(integrity_check(store_file()), "ok");
+  EXPECT_EQ(store_check(), "ok");
 }
 
 TEST_F(CrashClassTest, ADamagedStoreIsReportedAndOnlyTheReadsOfItsDamageFail) {
+  if (postgres_host()) GTEST_SKIP() << "SQLite's file pages";
   start({"--workers", "1"});
   auto client = connect();
   // 2000 small frames, each on the table's own pages (no overflow pages): damage is seen there.

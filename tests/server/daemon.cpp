@@ -1,12 +1,15 @@
 #include "daemon.hpp"
 
 #include <fcntl.h>
+#include <libpq-fe.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -52,11 +55,44 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ignored);
 }
 
+std::optional<std::string> postgres_host() {
+  const char* host = std::getenv("GRAINSTORM_TEST_PG_HOST");
+  if (host == nullptr || *host == '\0') return std::nullopt;
+  return std::string(host);
+}
+
+std::string postgres_uri(const std::string& name) {
+  return "postgresql:///" + name + "?host=" + postgres_host().value() + "&user=grainstorm";
+}
+
+std::string store_uri(const std::filesystem::path& data) {
+  std::ostringstream name;
+  name << "gs_" << std::hex << std::hash<std::string>{}(data.string());
+  PGconn* db = PQconnectdb(postgres_uri("postgres").c_str());
+  const std::string sql = "CREATE DATABASE " + name.str();
+  PGresult* exists =
+      PQexec(db, ("SELECT 1 FROM pg_database WHERE datname = '" + name.str() + "'").c_str());
+  const bool missing = PQresultStatus(exists) == PGRES_TUPLES_OK && PQntuples(exists) == 0;
+  PQclear(exists);
+  if (missing) PQclear(PQexec(db, sql.c_str()));
+  const bool ok = PQstatus(db) == CONNECTION_OK;
+  const std::string error = PQerrorMessage(db);
+  PQfinish(db);
+  if (!ok) throw std::runtime_error("cannot reach the tests' PostgreSQL: " + error);
+  return postgres_uri(name.str());
+}
+
 Daemon::Daemon(const std::filesystem::path& data, std::vector<std::string> args)
     : dir_(data.parent_path()) {
+  std::filesystem::create_directories(dir_);
   static std::atomic<int> launches{0};
   const std::string tag = std::to_string(launches++);
   std::vector<std::string> argv_text{GRAINSTORMD, "--port", "0", "--data", data.string()};
+  const bool own_store = std::find(args.begin(), args.end(), "--store") != args.end();
+  if (postgres_host() && !own_store) {
+    std::filesystem::create_directories(data);
+    argv_text.insert(argv_text.end(), {"--store", store_uri(data), "--lease", "5"});
+  }
   argv_text.insert(argv_text.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : argv_text) argv.push_back(a.data());
@@ -71,13 +107,13 @@ Daemon::Daemon(const std::filesystem::path& data, std::vector<std::string> args)
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw std::runtime_error("cannot start " + argv_text[0]);
 
-  const std::regex listening(R"(listening on .*:(\d+))");
+  const std::regex listening(R"(listening on .*:(\d+)|working, not listening)");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline) {
     std::smatch m;
     const std::string text = slurp(out);
     if (std::regex_search(text, m, listening)) {
-      port_ = static_cast<unsigned short>(std::stoi(m[1]));
+      if (m[1].matched) port_ = static_cast<unsigned short>(std::stoi(m[1]));
       return;
     }
     int status = 0;

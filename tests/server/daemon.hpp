@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,9 +25,19 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// The socket directory of the tests' PostgreSQL cluster when the daemons are to use it
+// ($GRAINSTORM_TEST_PG_HOST); none: they use SQLite.
+std::optional<std::string> postgres_host();
+// libpq's URI of the cluster's database `name`.
+std::string postgres_uri(const std::string& name);
+// The database that stands for the --data directory `data` on PostgreSQL, created when missing:
+// daemons started on the same `data` share it, as they would share the SQLite file.
+std::string store_uri(const std::filesystem::path& data);
+
 class Daemon {
  public:
-  // Starts `grainstormd --port 0 --data DATA args...` and waits for its "listening" line.
+  // Starts `grainstormd --port 0 --data DATA args...` (on PostgreSQL: also --store and a lease of
+  // 5 s) and waits for its "listening" (or, with --no-listen, "working") line.
   Daemon(const std::filesystem::path& data, std::vector<std::string> args = {});
   ~Daemon();  // SIGTERM and wait, if still running
   Daemon(const Daemon&) = delete;

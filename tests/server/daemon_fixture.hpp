@@ -10,6 +10,7 @@
 
 #include "daemon.hpp"
 #include "rpc_socket.hpp"
+#include "store_probe.hpp"
 
 namespace grainstorm::server_test {
 
@@ -22,6 +23,11 @@ class DaemonTest : public ::testing::Test {
     return std::make_unique<RpcSocket>(daemon->port(), receive_buffer_bytes);
   }
   std::filesystem::path store_file() const { return tmp.path() / "data" / "grainstorm.db"; }
+  // SQLite's integrity_check, or on PostgreSQL the store's own consistency: "ok" when sound.
+  std::string store_check() const {
+    return postgres_host() ? postgres_check(store_uri(tmp.path() / "data"))
+                           : integrity_check(store_file());
+  }
   void TearDown() override {
     if (daemon && daemon->pid() > 0) {
       EXPECT_EQ(daemon->terminate(), 0);

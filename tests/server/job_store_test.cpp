@@ -1,9 +1,9 @@
-#include "job_store.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <fstream>
+
+#include "sqlite_store.hpp"
 
 namespace grainstorm::server {
 namespace {
@@ -19,10 +19,9 @@ class JobStoreTest : public ::testing::Test {
   }
   ~JobStoreTest() override { std::filesystem::remove_all(dir); }
 
-  static JobRecord job(const std::string& id, std::int64_t order) {
+  static JobRecord job(const std::string& id) {
     JobRecord j;
     j.id = id;
-    j.order = order;
     j.name = "n";
     j.scene = "{}";
     j.steps_total = 100;
@@ -34,13 +33,13 @@ class JobStoreTest : public ::testing::Test {
 
 TEST_F(JobStoreTest, RecordsSurviveReopening) {
   {
-    JobStore store(dir);
-    store.insert(job("a", 1));
+    SqliteStore store(dir);
+    store.insert(job("a"));
     store.start("a", 10.0);
     store.add_frame("a", 0, 50, R"({"seq":0})");
     store.finish("a", JobState::succeeded, 11.0, "", R"({"steps":100})");
   }
-  JobStore store(dir);
+  SqliteStore store(dir);
   const auto a = store.find("a");
   ASSERT_TRUE(a);
   EXPECT_EQ(a->state, JobState::succeeded);
@@ -49,14 +48,15 @@ TEST_F(JobStoreTest, RecordsSurviveReopening) {
   EXPECT_EQ(a->attempts, 1);
   EXPECT_EQ(a->summary, R"({"steps":100})");
   EXPECT_EQ(store.frames("a", 0, 10, 1 << 20).at(0).json, R"({"seq":0})");
-  EXPECT_EQ(store.next_order(), 2);
+  EXPECT_EQ(a->order, 1);
+  EXPECT_EQ(store.insert(job("b")), 2);  // the submission order goes on after reopening
 }
 
 TEST_F(JobStoreTest, RecoverRequeuesRunningJobsInSubmissionOrder) {
-  JobStore store(dir);
-  store.insert(job("b", 2));
-  store.insert(job("a", 1));
-  store.insert(job("c", 3));
+  SqliteStore store(dir);
+  store.insert(job("a"));
+  store.insert(job("b"));
+  store.insert(job("c"));
   store.start("b", 1.0);
   store.start("c", 1.0);
   store.finish("c", JobState::failed, 2.0, "boom", "");
@@ -70,9 +70,9 @@ TEST_F(JobStoreTest, RecoverRequeuesRunningJobsInSubmissionOrder) {
 }
 
 TEST_F(JobStoreTest, AJobFoundRunningMaxCrashesTimesIsFailedNotRunAgain) {
-  JobStore store(dir);
-  store.insert(job("a", 1));
-  store.insert(job("b", 2));
+  SqliteStore store(dir);
+  store.insert(job("a"));
+  store.insert(job("b"));
   for (int crash = 1; crash <= 2; ++crash) {
     store.start("a", 1.0);
     EXPECT_TRUE(store.recover(3, 2.0).empty()) << crash;
@@ -91,8 +91,8 @@ TEST_F(JobStoreTest, AJobFoundRunningMaxCrashesTimesIsFailedNotRunAgain) {
 // A job that made a checkpoint since its last start got further: the crash counts alone, so a long
 // job on a daemon that dies now and then is not failed for it.
 TEST_F(JobStoreTest, ACrashAfterANewCheckpointStartsTheCountAgain) {
-  JobStore store(dir);
-  store.insert(job("a", 1));
+  SqliteStore store(dir);
+  store.insert(job("a"));
   for (int crash = 1; crash <= 5; ++crash) {
     store.start("a", 1.0);
     store.save_checkpoint("a", 100 * crash, crash, "state");
@@ -109,8 +109,8 @@ TEST_F(JobStoreTest, ACrashAfterANewCheckpointStartsTheCountAgain) {
 
 // Starting from a checkpoint keeps the frames it counts and drops the later ones.
 TEST_F(JobStoreTest, StartFromACheckpointKeepsItsFrames) {
-  JobStore store(dir);
-  store.insert(job("a", 1));
+  SqliteStore store(dir);
+  store.insert(job("a"));
   store.start("a", 1.0);
   for (int seq = 0; seq < 5; ++seq) store.add_frame("a", seq, 10 * (seq + 1), "{}");
   store.save_checkpoint("a", 30, 3, "state");
@@ -124,8 +124,8 @@ TEST_F(JobStoreTest, StartFromACheckpointKeepsItsFrames) {
 }
 
 TEST_F(JobStoreTest, ListsPageNewestFirst) {
-  JobStore store(dir);
-  for (int i = 1; i <= 5; ++i) store.insert(job("j" + std::to_string(i), i));
+  SqliteStore store(dir);
+  for (int i = 1; i <= 5; ++i) store.insert(job("j" + std::to_string(i)));
   const auto first = store.list(std::nullopt, 2, std::nullopt);
   ASSERT_EQ(first.jobs.size(), 2u);
   EXPECT_EQ(first.jobs[0].id, "j5");
@@ -140,8 +140,8 @@ TEST_F(JobStoreTest, ListsPageNewestFirst) {
 }
 
 TEST_F(JobStoreTest, FrameReadsStopAtTheirByteBudgetButReturnABigFirstFrame) {
-  JobStore store(dir);
-  store.insert(job("a", 1));
+  SqliteStore store(dir);
+  store.insert(job("a"));
   for (int i = 0; i < 4; ++i) store.add_frame("a", i, i, std::string(100, 'x'));
   EXPECT_EQ(store.frames("a", 0, 64, 250).size(), 2u);
   EXPECT_EQ(store.frames("a", 1, 64, 10).size(), 1u);  // alone over the budget: still one
@@ -149,10 +149,10 @@ TEST_F(JobStoreTest, FrameReadsStopAtTheirByteBudgetButReturnABigFirstFrame) {
 }
 
 TEST_F(JobStoreTest, DeletingAndRetentionRemoveFinishedJobsWithTheirFrames) {
-  JobStore store(dir);
+  SqliteStore store(dir);
   for (int i = 1; i <= 4; ++i) {
     const std::string id = "j" + std::to_string(i);
-    store.insert(job(id, i));
+    store.insert(job(id));
     store.add_frame(id, 0, 1, "{}");
     if (i < 4) store.finish(id, JobState::succeeded, 10.0 + i, "", "{}");
   }
@@ -169,9 +169,9 @@ TEST_F(JobStoreTest, DeletingAndRetentionRemoveFinishedJobsWithTheirFrames) {
 
 // --store-max-bytes makes SQLite answer SQLITE_FULL exactly as a full disk does.
 TEST_F(JobStoreTest, AFullStoreRefusesWritesWholeKeepsReadingAndTakesWritesOnceThereIsRoom) {
-  JobStore store(dir, StoreOptions{256 * 1024, StoreOptions::Check::quick});
-  store.insert(job("a", 1));
-  store.insert(job("b", 2));
+  SqliteStore store(dir, StoreOptions{256 * 1024, StoreOptions::Check::quick});
+  store.insert(job("a"));
+  store.insert(job("b"));
   const std::string frame(3000, 'f');
   std::int64_t stored = 0;
   try {
@@ -205,14 +205,14 @@ TEST_F(JobStoreTest, AStoreOfTheFirstSchemaGainsTheCrashCount) {
         "INSERT INTO jobs (id, ord, priority, state, name, scene, submitted_at, steps_total) "
         "VALUES ('old', 1, 0, 'running', 'n', '{}', 1.0, 10)");
   }
-  JobStore store(dir);
+  SqliteStore store(dir);
   EXPECT_TRUE(store.recover(1, 2.0) == std::vector<std::string>{"old"});
   EXPECT_EQ(store.find("old")->state, JobState::failed);
 }
 
 TEST_F(JobStoreTest, FramesPageFromASeq) {
-  JobStore store(dir);
-  store.insert(job("a", 1));
+  SqliteStore store(dir);
+  store.insert(job("a"));
   for (int i = 0; i < 5; ++i) store.add_frame("a", i, i * 10, std::to_string(i));
   const auto page = store.frames("a", 2, 2, 1 << 20);
   ASSERT_EQ(page.size(), 2u);
@@ -232,14 +232,14 @@ void damage_pages(const std::filesystem::path& db, int first, int count) {
 
 TEST_F(JobStoreTest, ADamagedPageIsFoundAtOpenAndItsReadsFailWithAnErrorNotACrash) {
   {
-    JobStore store(dir);
-    store.insert(job("a", 1));
+    SqliteStore store(dir);
+    store.insert(job("a"));
     // Small frames stay on the table's own pages (no overflow pages): damage there is seen.
     for (int i = 0; i < 2000; ++i) store.add_frame("a", i, i, std::string(100, 'f'));
   }  // closing checkpoints the WAL into the file
   ASSERT_GT(std::filesystem::file_size(dir / "grainstorm.db"), 60u * 4096);
   damage_pages(dir / "grainstorm.db", 40, 4);
-  JobStore store(dir);
+  SqliteStore store(dir);
   EXPECT_NE(store.health().check, "ok");
   EXPECT_FALSE(store.health().check.empty());
   EXPECT_TRUE(store.find("a"));  // its row is on a page that is whole
@@ -249,7 +249,7 @@ TEST_F(JobStoreTest, ADamagedPageIsFoundAtOpenAndItsReadsFailWithAnErrorNotACras
   } catch (const sqlite::Error& e) {
     EXPECT_EQ(e.code(), SQLITE_CORRUPT) << e.what();
   }
-  EXPECT_EQ(JobStore(dir, {0, StoreOptions::Check::none}).health().check, "skipped");
+  EXPECT_EQ(SqliteStore(dir, {0, StoreOptions::Check::none}).health().check, "skipped");
 }
 
 }  // namespace

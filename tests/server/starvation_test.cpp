@@ -171,6 +171,7 @@ TEST_F(DaemonTest, AClientThatStopsReadingIsClosedAtTheWriteTimeout) {
 
 // Another process holding the store's write lock: the write waits for it, nothing else does.
 TEST_F(DaemonTest, ReadsAreAnsweredWhileAWriteWaitsForTheStore) {
+  if (postgres_host()) GTEST_SKIP() << "SQLite's file lock";
   start({"--workers", "1"});
   auto client = connect();
   const std::string done =

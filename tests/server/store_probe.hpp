@@ -28,6 +28,16 @@ class StoreLock {
 // The leaf pages of a table's b-tree, numbered from 1 as SQLite numbers them (its dbstat table).
 std::vector<int> leaf_pages(const std::filesystem::path& db, const std::string& table);
 
+// What a PostgreSQL store holds that it should not: frames of no job, succeeded jobs whose frame
+// count is not their stored frames, running jobs no daemon holds. "ok" when there is none.
+std::string postgres_check(const std::string& uri);
+
+// A job's checkpoint body, read from and written to the store of the --data directory `data`
+// (SQLite or, for the PostgreSQL tests, its database).
+std::string read_checkpoint(const std::filesystem::path& data, const std::string& id);
+void replace_checkpoint(const std::filesystem::path& data, const std::string& id,
+                        const std::string& body);
+
 // Overwrites one 4096-byte page (numbered from 1) of a store file with garbage.
 void damage_page(const std::filesystem::path& db, int page);
 

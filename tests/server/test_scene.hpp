@@ -28,4 +28,20 @@ inline nlohmann::json long_scene(std::uint64_t seed = 1) {
   return tiny_scene(seed, 20000000, 1000);
 }
 
+// Walls, the vibrating floor, charging, the field and levitation removal, a frame every 200 steps.
+inline nlohmann::json batch_scene(std::uint64_t seed, std::int64_t steps) {
+  return {{"name", "batch-" + std::to_string(seed)},
+          {"seed", seed},
+          {"box", {{"x", 5}, {"y", 5}, {"sides", "walls"}}},
+          {"grains", {{"count", 60}}},
+          {"effects",
+           {{"gravity", nlohmann::json::object()},
+            {"vibrating_floor", nlohmann::json::object()},
+            {"charging", nlohmann::json::object()},
+            {"field", {{"levitation_charge", 3}}},
+            {"levitation_removal", nlohmann::json::object()}}},
+          {"run", {{"steps", steps}, {"warmup_steps", steps / 4}}},
+          {"output", {{"every", 200}}}};
+}
+
 }  // namespace grainstorm::server_test
