@@ -6,6 +6,7 @@ add_library(grainstorm_analysis STATIC
   src/theory.cpp
   src/snapshot_io.cpp
   src/sweep_grid.cpp
+  src/sweep_grid_json.cpp
   src/run_probe.cpp
   src/sweep_runner.cpp
   src/ensemble.cpp

@@ -37,6 +37,16 @@ if(TARGET grainstormd)
   target_link_libraries(hostile_load PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 PkgConfig::LIBPQ
                                              Threads::Threads grainstorm_warnings)
   add_dependencies(hostile_load grainstormd)
+
+  # A fleet's throughput, PostgreSQL's per-job cost and the re-queue latency (bench/fleet.sh).
+  find_package(GTest REQUIRED)  # the server tests' socket helper reports through it
+  add_executable(fleet fleet.cpp ${PROJECT_SOURCE_DIR}/tests/server/daemon.cpp
+                       ${PROJECT_SOURCE_DIR}/tests/server/rpc_socket.cpp)
+  target_include_directories(fleet PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+  target_compile_definitions(fleet PRIVATE GRAINSTORMD="$<TARGET_FILE:grainstormd>")
+  target_link_libraries(fleet PRIVATE nlohmann_json::nlohmann_json GTest::gtest PkgConfig::LIBPQ
+                                      Threads::Threads grainstorm_warnings)
+  add_dependencies(fleet grainstormd)
 endif()
 
 # Checkpoint size, time and throughput cost against N (docs/performance.md, Checkpoints).

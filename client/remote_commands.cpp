@@ -36,24 +36,27 @@ struct RemoteOptions {
   std::string state;
 };
 
-// --token-file, else $GRAINSTORM_TOKEN; empty when neither is set.
-std::string token(const RemoteOptions& o) {
-  std::string t = o.token_file.empty() ? "" : read_file(o.token_file);
+json with_token(json params, const RemoteOptions& o) {
+  return client::with_token(std::move(params), o.token_file);
+}
+
+void report(const rpc::Error& e) {
+  report_server_error(e);
+}
+
+}  // namespace
+
+json with_token(json params, const std::string& token_file) {
+  std::string t = token_file.empty() ? "" : read_file(token_file);
   if (t.empty()) {
     if (const char* env = std::getenv("GRAINSTORM_TOKEN")) t = env;
   }
   while (!t.empty() && (t.back() == '\n' || t.back() == '\r' || t.back() == ' ')) t.pop_back();
-  return t;
-}
-
-json with_token(json params, const RemoteOptions& o) {
-  if (auto t = token(o); !t.empty()) params["token"] = std::move(t);
+  if (!t.empty()) params["token"] = std::move(t);
   return params;
 }
 
-// Server errors on stderr as "error: <message>: <path>: <reason>"; an invalid scene or params
-// exits with the usage status, like a local invalid scene.
-[[noreturn]] void report(const rpc::Error& e) {
+void report_server_error(const rpc::Error& e) {
   std::cerr << "error: " << e.what();
   if (e.data().is_object()) {
     if (e.data().contains("path")) std::cerr << ": " << e.data().at("path").get<std::string>();
@@ -62,6 +65,8 @@ json with_token(json params, const RemoteOptions& o) {
   std::cerr << '\n';
   exit_with(e.code() == rpc::code::invalid_params ? kExitUsage : kExitFailure);
 }
+
+namespace {
 
 // One line a job; an attempt that went on from a checkpoint says from which step.
 void print_job(const json& job) {

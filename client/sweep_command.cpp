@@ -1,5 +1,6 @@
 // grainstorm sweep BASE.json --out DIR [grid options]: a base scene over a parameter grid with an
-// ensemble of seeds per point, runs in parallel (one thread per run), files as docs/cli.md lists.
+// ensemble of seeds per point, runs in parallel (one thread per run), or with --server as a batch
+// of grainstormd's (batch.submit), files as docs/cli.md lists, the same either way.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -13,10 +14,13 @@
 
 #include "commands.hpp"
 #include "grainstorm/analysis/snapshot_io.hpp"
+#include "grainstorm/analysis/sweep_grid_json.hpp"
 #include "grainstorm/analysis/sweep_output.hpp"
 #include "grainstorm/analysis/sweep_runner.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 #include "interrupt.hpp"
+#include "remote_commands.hpp"
+#include "rpc_client.hpp"
 #include "scene_file.hpp"
 
 namespace grainstorm::client {
@@ -36,6 +40,8 @@ struct SweepOptions {
   int jobs = 0;
   bool snapshots = false;
   bool series = false;
+  std::string server;  // empty: run here
+  std::string token_file;
 };
 
 template <class T>
@@ -136,15 +142,26 @@ void progress(std::size_t done, std::size_t total, const an::RunSpec& spec,
   std::cerr << line.str() << '\n';
 }
 
+// points.csv, points.json, fits.json and sweep.json; `how` says how it ran (threads or server).
+void write_summaries(const fs::path& dir, const an::SweepPlan& plan, const std::string& points_csv,
+                     const nlohmann::json& points, const nlohmann::json& fits, std::size_t finished,
+                     nlohmann::json how) {
+  open_out(dir / "points.csv") << points_csv;
+  open_out(dir / "points.json") << points.dump(1) << '\n';
+  open_out(dir / "fits.json") << fits.dump(1) << '\n';
+  how.update({{"base", protocol::to_json(plan.runs.front().scene)},
+              {"points", plan.points.size()},
+              {"runs", plan.runs.size()},
+              {"finished", finished}});
+  open_out(dir / "sweep.json") << how.dump(1) << '\n';
+}
+
 void sweep(const SweepOptions& o) {
   const an::SweepPlan plan = plan_or_exit(o);
   const fs::path dir = o.out_dir;
   fs::create_directories(dir);
   if (o.snapshots) fs::create_directories(dir / "snapshots");
   if (o.series) fs::create_directories(dir / "series");
-  std::ofstream csv = open_out(dir / "runs.csv");
-  std::ofstream jsonl = open_out(dir / "runs.jsonl");
-  an::write_runs_csv_header(csv);
 
   an::RunnerOptions ro;
   ro.jobs =
@@ -158,9 +175,6 @@ void sweep(const SweepOptions& o) {
   std::size_t finished = 0;
   const auto results =
       an::run_sweep(plan, ro, [&](const an::RunSpec& spec, const an::RunResult& r) {
-        an::write_runs_csv_row(csv, spec, r);
-        csv.flush();
-        jsonl << an::run_json(spec, r).dump() << '\n' << std::flush;
         if (o.snapshots && r.final_state) write_snapshot(dir / "snapshots", spec, r);
         if (o.series) {
           std::ofstream s = open_out(dir / "series" / (run_stem(spec) + ".csv"));
@@ -171,23 +185,98 @@ void sweep(const SweepOptions& o) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
+  // In run order, whatever order the threads finished them in: the same files for any -j.
+  std::ofstream csv = open_out(dir / "runs.csv");
+  std::ofstream jsonl = open_out(dir / "runs.jsonl");
+  an::write_runs_csv_header(csv);
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (results[i].steps == 0) continue;  // not run: interrupted first
+    an::write_runs_csv_row(csv, plan.runs[i], results[i]);
+    jsonl << an::run_json(plan.runs[i], results[i]).dump() << '\n';
+  }
   const auto points = an::aggregate(plan, results);
-  std::ofstream pcsv = open_out(dir / "points.csv");
+  std::ostringstream pcsv;
   an::write_points_csv(pcsv, points);
-  open_out(dir / "points.json") << an::points_json(points).dump(1) << '\n';
-  open_out(dir / "fits.json") << an::fits_json(an::fit_depth_groups(points)).dump(1) << '\n';
-  open_out(dir / "sweep.json") << nlohmann::json{{"base",
-                                                  protocol::to_json(plan.runs.front().scene)},
-                                                 {"points", plan.points.size()},
-                                                 {"runs", plan.runs.size()},
-                                                 {"finished", finished},
-                                                 {"jobs", ro.jobs},
-                                                 {"wall_seconds", wall}}
-                                      .dump(1)
-                               << '\n';
+  write_summaries(dir, plan, pcsv.str(), an::points_json(points),
+                  an::fits_json(an::fit_depth_groups(points)), finished,
+                  {{"jobs", ro.jobs}, {"wall_seconds", wall}});
   std::cerr << "sweep: " << finished << " runs in " << std::fixed << std::setprecision(1) << wall
             << " s, results in " << dir.string() << '\n';
   if (interrupt.raised()) exit_with(kExitInterrupted);
+}
+
+// The batch's state while it runs: a line on stderr whenever it changed.
+nlohmann::json wait_for_batch(RpcClient& client, const std::string& id, InterruptGuard& interrupt,
+                              const std::string& token_file) {
+  std::string last;
+  bool cancelled = false;
+  for (;;) {
+    const nlohmann::json status = client.call("batch.status", {{"id", id}});
+    const auto& s = status.at("states");
+    std::ostringstream line;
+    line << "batch " << id << ": " << s.at("succeeded") << " succeeded, " << s.at("running")
+         << " running, " << s.at("queued") << " queued, " << s.at("failed") << " failed, "
+         << s.at("cancelled") << " cancelled (" << std::fixed << std::setprecision(1)
+         << 100.0 * status.at("progress").at("fraction").get<double>() << " %)";
+    if (line.str() != last) std::cerr << (last = line.str()) << '\n';
+    if (status.at("finished").get<bool>()) return status;
+    if (interrupt.raised() && !cancelled) {
+      client.call("batch.cancel", with_token({{"id", id}}, token_file));
+      cancelled = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+}
+
+// A sweep as a batch of grainstormd's: the same files as a local one, from its batch.result and
+// batch.runs; the runs' wall times are the daemon's.
+void sweep_on_server(const SweepOptions& o) {
+  if (o.snapshots || o.series) {
+    std::cerr << "error: --snapshots and --series need each run's grains and frame series, which "
+                 "a batch does not send back; run the sweep without --server for them\n";
+    exit_with(kExitUsage);
+  }
+  const an::SweepPlan plan = plan_or_exit(o);
+  const fs::path dir = o.out_dir;
+  InterruptGuard interrupt;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    RpcClient client(server_address(o.server));
+    const nlohmann::json submitted = client.call(
+        "batch.submit", with_token({{"scene", protocol::to_json(load_scene(o.scene_file))},
+                                    {"grid", an::to_json(make_grid(o))}},
+                                   o.token_file));
+    const std::string id = submitted.at("id");
+    std::cerr << "sweep: " << plan.points.size() << " points, " << plan.runs.size()
+              << " runs, batch " << id << " on " << server_address(o.server) << '\n';
+    wait_for_batch(client, id, interrupt, o.token_file);
+    const nlohmann::json result = client.call("batch.result", {{"id", id}});
+    fs::create_directories(dir);
+    open_out(dir / "runs.csv") << result.at("runs_csv").get<std::string>();
+    std::ofstream jsonl = open_out(dir / "runs.jsonl");
+    for (nlohmann::json from = 0; !from.is_null();) {
+      const nlohmann::json page = client.call("batch.runs", {{"id", id}, {"from", from}});
+      for (const nlohmann::json& run : page.at("runs")) jsonl << run.dump() << '\n';
+      from = page.at("next");
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_summaries(dir, plan, result.at("points_csv").get<std::string>(), result.at("points"),
+                    result.at("fits"), result.at("succeeded").get<std::size_t>(),
+                    {{"batch", id}, {"server", server_address(o.server)}, {"wall_seconds", wall}});
+    for (const nlohmann::json& f : result.at("failed")) {
+      std::cerr << "run " << f.at("index") << " (" << f.at("id").get<std::string>() << ") "
+                << f.at("state").get<std::string>()
+                << (f.value("error", "").empty() ? "" : ": " + f.at("error").get<std::string>())
+                << '\n';
+    }
+    std::cerr << "sweep: " << result.at("succeeded") << " runs in " << std::fixed
+              << std::setprecision(1) << wall << " s, results in " << dir.string() << '\n';
+    if (interrupt.raised()) exit_with(kExitInterrupted);
+    if (!result.at("failed").empty()) exit_with(kExitFailure);
+  } catch (const protocol::rpc::Error& e) {
+    report_server_error(e);
+  }
 }
 
 }  // namespace
@@ -223,7 +312,18 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_flag("--snapshots", o->snapshots,
                 "Write each run's final grains to snapshots/*.vtk and *.xyz");
   cmd->add_flag("--series", o->series, "Write each run's frame series to series/*.csv");
-  cmd->callback([o] { sweep(*o); });
+  cmd->add_option("--server", o->server,
+                  "Run it on grainstormd HOST:PORT as a batch (batch.submit); the same files");
+  cmd->add_option("--token-file", o->token_file,
+                  "With --server: file with the server's token (or $GRAINSTORM_TOKEN)")
+      ->check(CLI::ExistingFile);
+  cmd->callback([o] {
+    if (o->server.empty()) {
+      sweep(*o);
+    } else {
+      sweep_on_server(*o);
+    }
+  });
 }
 
 }  // namespace grainstorm::client

@@ -8,6 +8,7 @@ pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET GLOBAL libpq)
 # The daemon without its sockets (store, jobs, dispatch, methods), and with them (sessions, the
 # listener): the fuzzers need only the first.
 add_library(grainstorm_rpc STATIC
+  batches.cpp
   dispatcher.cpp
   fleet.cpp
   frame_hub.cpp
@@ -30,7 +31,8 @@ add_library(grainstorm_rpc STATIC
 target_include_directories(grainstorm_rpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(grainstorm_rpc PUBLIC GRAINSTORM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(grainstorm_rpc
-  PUBLIC grainstorm_protocol spdlog::spdlog SQLite::SQLite3 PkgConfig::LIBPQ CLI11::CLI11 Threads::Threads
+  PUBLIC grainstorm_protocol grainstorm_analysis spdlog::spdlog SQLite::SQLite3 PkgConfig::LIBPQ
+         CLI11::CLI11 Threads::Threads
   PRIVATE grainstorm_warnings)
 
 add_library(grainstorm_server STATIC listener.cpp session.cpp)

@@ -34,7 +34,9 @@ struct JobRecord {
   int attempts = 0;                               // times a worker started it
   std::optional<std::int64_t> resumed_from_step;  // the current attempt went on from a checkpoint
   std::string error;
-  std::string summary;  // JSON text; empty until the job ends with one
+  std::string summary;           // JSON text; empty until the job ends with one
+  std::string batch;             // the batch it is a run of (batch.submit); empty: none
+  std::int64_t batch_index = 0;  // its run's index in the batch's expanded grid
 };
 
 // A running job's latest checkpoint (grainstorm/checkpoint.hpp), or a succeeded job's last one.

@@ -168,6 +168,36 @@ std::size_t JobManager::queued() const {
   return fleet_ ? static_cast<std::size_t>(store_.count(JobState::queued)) : queue_.size();
 }
 
+bool JobManager::submit_batch(const std::string& id, const std::string& spec,
+                              std::vector<JobRecord> runs) {
+  if (stopping_) throw JobError(JobError::Kind::shutting_down, "server is shutting down");
+  std::lock_guard lock(submit_mutex_);
+  if (const auto existing = store_.batch(id)) {
+    if (*existing == spec) return false;
+    throw JobError(JobError::Kind::id_conflict, "a batch with this id has another scene or grid");
+  }
+  if (queued() + runs.size() > queue_.capacity()) {
+    throw JobError(JobError::Kind::queue_full,
+                   "the batch's " + std::to_string(runs.size()) + " runs do not fit the queue's " +
+                       std::to_string(queue_.capacity() - std::min(queued(), queue_.capacity())) +
+                       " free places");
+  }
+  std::vector<std::int64_t> orders;
+  try {
+    orders = store_.insert_batch(id, spec, unix_now(), runs);
+  } catch (const StoreUnwritable& e) {
+    throw store_unwritable(e, "nothing was queued");
+  }
+  if (fleet_) {
+    fleet_->wake();
+  } else {
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      queue_.push({runs[i].id, runs[i].priority, orders[i]});
+  }
+  spdlog::info("batch {} queued: {} runs", id, runs.size());
+  return true;
+}
+
 JobRecord JobManager::make_record(const json& scene, int priority, std::string id) const {
   JobRecord job;
   job.id = std::move(id);
@@ -392,7 +422,8 @@ void JobManager::run_started(const std::string& id, const std::optional<JobCheck
   spdlog::info("job {} running (attempt {}{})", job.id, job.attempts,
                from ? ", from step " + std::to_string(from->step) : std::string());
   Hooks hooks(*this, job.id, running);
-  const RunOutcome outcome = run_scene(job.scene, hooks, from);
+  const RunOutcome outcome = job.batch.empty() ? run_scene(job.scene, hooks, from)
+                                               : run_sweep_scene(job.scene, hooks, job.batch_index);
   if (running.lost) return;
   switch (outcome.end) {
     case RunOutcome::End::completed:

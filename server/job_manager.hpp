@@ -67,6 +67,9 @@ class JobManager {
   // Throws JobError: shutting down, invalid scene, limit exceeded, id conflict, queue full, store
   // unwritable.
   Submission submit(const nlohmann::json& scene, int priority, std::optional<std::string> id);
+  // Queues a batch's runs (batches.hpp made them), all or none: idempotent by id with the same
+  // spec. Throws JobError: shutting down, id conflict, queue full, store unwritable.
+  bool submit_batch(const std::string& id, const std::string& spec, std::vector<JobRecord> runs);
   JobRecord get(std::string_view id) const;  // without scene and summary; throws unknown job
   JobRecord get_with_texts(std::string_view id) const;
   // The job with its texts once it ended; throws unknown job, not finished.

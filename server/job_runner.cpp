@@ -1,8 +1,11 @@
 #include "job_runner.hpp"
 
 #include <exception>
+#include <functional>
 #include <memory>
 
+#include "grainstorm/analysis/run_probe.hpp"
+#include "grainstorm/analysis/sweep_output.hpp"
 #include "grainstorm/protocol/frame_json.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 #include "grainstorm/simulation.hpp"
@@ -10,15 +13,20 @@
 namespace grainstorm::server {
 namespace {
 
+// With `probe`, each frame goes to it too, and no checkpoints are taken.
 class HookObserver final : public Observer {
  public:
-  HookObserver(RunHooks& hooks, std::int64_t frames) : hooks_(hooks), frames_(frames) {}
+  HookObserver(RunHooks& hooks, std::int64_t frames, Observer* probe = nullptr)
+      : hooks_(hooks), frames_(frames), probe_(probe) {}
   void on_frame(const Frame& frame) override {
+    if (probe_ != nullptr) probe_->on_frame(frame);
     hooks_.on_frame(frame.seq, frame.step, protocol::to_json(frame).dump());
     frames_ = frame.seq + 1;
   }
   void at_step(const Simulation& sim) override {
-    if (hooks_.checkpoint_due(sim.step())) hooks_.on_checkpoint(checkpoint(sim));
+    if (probe_ == nullptr && hooks_.checkpoint_due(sim.step())) {
+      hooks_.on_checkpoint(checkpoint(sim));
+    }
   }
   bool should_stop() override { return hooks_.should_stop(); }
 
@@ -29,7 +37,23 @@ class HookObserver final : public Observer {
  private:
   RunHooks& hooks_;
   std::int64_t frames_;
+  Observer* probe_;
 };
+
+// Runs `body` and turns what it throws into a failed outcome.
+RunOutcome guarded(const std::function<void(RunOutcome&)>& body) {
+  RunOutcome outcome;
+  try {
+    body(outcome);
+  } catch (const std::exception& e) {
+    outcome.end = RunOutcome::End::failed;
+    outcome.error = e.what();
+  } catch (...) {
+    outcome.end = RunOutcome::End::failed;
+    outcome.error = "the run threw something that is not a std::exception";
+  }
+  return outcome;
+}
 
 std::unique_ptr<Simulation> simulation(const Scene& scene,
                                        const std::optional<JobCheckpoint>& from) {
@@ -46,8 +70,7 @@ std::unique_ptr<Simulation> simulation(const Scene& scene,
 
 RunOutcome run_scene(std::string_view scene_json, RunHooks& hooks,
                      const std::optional<JobCheckpoint>& from) {
-  RunOutcome outcome;
-  try {
+  return guarded([&](RunOutcome& outcome) {
     const Scene scene = protocol::parse_scene_text(scene_json);
     const auto sim = simulation(scene, from);
     HookObserver observer(hooks, from ? from->frames : 0);
@@ -55,14 +78,23 @@ RunOutcome run_scene(std::string_view scene_json, RunHooks& hooks,
     outcome.summary = protocol::to_json(summary, scene).dump();
     outcome.end = summary.stopped ? RunOutcome::End::stopped : RunOutcome::End::completed;
     outcome.last = observer.checkpoint(*sim);
-  } catch (const std::exception& e) {
-    outcome.end = RunOutcome::End::failed;
-    outcome.error = e.what();
-  } catch (...) {
-    outcome.end = RunOutcome::End::failed;
-    outcome.error = "the run threw something that is not a std::exception";
-  }
-  return outcome;
+  });
+}
+
+RunOutcome run_sweep_scene(std::string_view scene_json, RunHooks& hooks, std::int64_t index) {
+  return guarded([&](RunOutcome& outcome) {
+    const Scene scene = protocol::parse_scene_text(scene_json);
+    Simulation sim(scene);
+    analysis::RunProbe probe(sim);
+    HookObserver observer(hooks, 0, &probe);
+    const Summary summary = sim.run(observer);
+    analysis::RunResult measured = probe.result(summary);
+    measured.index = static_cast<int>(index);
+    nlohmann::json out = protocol::to_json(summary, scene);
+    out["sweep_run"] = analysis::result_json(measured);
+    outcome.summary = out.dump();
+    outcome.end = summary.stopped ? RunOutcome::End::stopped : RunOutcome::End::completed;
+  });
 }
 
 }  // namespace grainstorm::server

@@ -37,4 +37,9 @@ struct RunOutcome {
 RunOutcome run_scene(std::string_view scene_json, RunHooks& hooks,
                      const std::optional<JobCheckpoint>& from = std::nullopt);
 
+// A run of a batch: measured as `grainstorm sweep` measures its runs (analysis::RunProbe), its
+// summary gains `sweep_run` (analysis::result_json, with `index`). It takes no checkpoints, since
+// the probe's measurements are not in one: a stopped run starts again from step 0.
+RunOutcome run_sweep_scene(std::string_view scene_json, RunHooks& hooks, std::int64_t index);
+
 }  // namespace grainstorm::server

@@ -96,6 +96,15 @@ class JobStore {
 
   // Records a new queued job (its order ignored) and returns the submission order it was given.
   virtual std::int64_t insert(const JobRecord& job) = 0;
+  // Records a batch (`spec`: its base scene and grid, JSON text) and its runs' jobs, queued, in one
+  // transaction; returns their submission orders. Retention (`keep`) leaves batch runs alone.
+  virtual std::vector<std::int64_t> insert_batch(std::string_view id, std::string_view spec,
+                                                 double now,
+                                                 const std::vector<JobRecord>& jobs) = 0;
+  // A batch's spec; none when there is no such batch.
+  virtual std::optional<std::string> batch(std::string_view id) const = 0;
+  // A batch's jobs in run order, with their summaries but not their scenes.
+  virtual std::vector<JobRecord> batch_jobs(std::string_view id) const = 0;
   // Starts an attempt: running, attempts + 1. With a checkpoint the attempt goes on from it: the
   // frames it counts are kept, later ones deleted, resumed_from_step set, and it is returned;
   // without one every frame of earlier attempts is deleted.

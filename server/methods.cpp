@@ -3,6 +3,7 @@
 #include <limits>
 #include <utility>
 
+#include "batches.hpp"
 #include "grainstorm/protocol/rpc.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 #include "params.hpp"
@@ -183,6 +184,26 @@ json result(const MethodContext& ctx, const json& params) {
   return out;
 }
 
+json submit_batch(const MethodContext& ctx, const json& params) {
+  authorize(ctx, params, "batch.submit");
+  const Params p(params, {"scene", "grid", "priority", "id"});
+  const auto priority = p.optional_int("priority", -kMaxPriority, kMaxPriority).value_or(0);
+  auto id = p.optional_string("id");
+  if (id && !valid_job_id(*id))
+    throw rpc::invalid_params("/id", "expected 1 to 40 of [A-Za-z0-9._-]");
+  return server::submit_batch(ctx.jobs, p.object("scene"), p.object("grid"),
+                              static_cast<int>(priority), std::move(id));
+}
+
+// A page of batch.runs: about 1.5 KB a run.
+constexpr std::int64_t kMaxRunsPage = 500;
+
+json runs(const MethodContext& ctx, const json& params) {
+  const Params p(params, {"id", "from", "limit"});
+  return batch_runs(ctx.jobs, p.string("id"), p.optional_int("from", 0, kMaxInt).value_or(0),
+                    p.optional_int("limit", 1, kMaxRunsPage).value_or(kMaxRunsPage));
+}
+
 // The job layer's errors become JSON-RPC errors here, for every method alike.
 Method mapping_job_errors(Method method) {
   return [method = std::move(method)](const json& params, Connection& caller) {
@@ -226,6 +247,23 @@ void add_methods(Dispatcher& dispatcher, const MethodContext& ctx) {
   add("job.watch",
       [c](const json& params, Connection& caller) { return watch(*c, params, caller); });
   add("job.result", [c](const json& params, Connection&) { return result(*c, params); });
+  add(
+      "batch.submit", [c](const json& params, Connection&) { return submit_batch(*c, params); },
+      W::yes);
+  add("batch.status", [c](const json& params, Connection&) {
+    return batch_status(c->jobs, Params(params, {"id"}).string("id"));
+  });
+  add("batch.result", [c](const json& params, Connection&) {
+    return batch_result(c->jobs, Params(params, {"id"}).string("id"));
+  });
+  add("batch.runs", [c](const json& params, Connection&) { return runs(*c, params); });
+  add(
+      "batch.cancel",
+      [c](const json& params, Connection&) {
+        authorize(*c, params, "batch.cancel");
+        return cancel_batch(c->jobs, Params(params, {"id"}).string("id"));
+      },
+      W::yes);
 }
 
 }  // namespace grainstorm::server

@@ -33,7 +33,14 @@ constexpr const char* kSchema[] = {
   resumed_from_step BIGINT,
   owner TEXT,
   lease_until DOUBLE PRECISION,
-  cancel_requested BOOLEAN NOT NULL DEFAULT false))sql",
+  cancel_requested BOOLEAN NOT NULL DEFAULT false,
+  batch TEXT,
+  batch_index BIGINT NOT NULL DEFAULT 0))sql",
+    "CREATE INDEX IF NOT EXISTS jobs_by_batch ON jobs (batch, batch_index) WHERE batch IS NOT NULL",
+    R"sql(CREATE TABLE IF NOT EXISTS batches (
+  id TEXT PRIMARY KEY,
+  spec TEXT NOT NULL,
+  submitted_at DOUBLE PRECISION NOT NULL))sql",
     "CREATE SEQUENCE IF NOT EXISTS jobs_ord",
     "CREATE INDEX IF NOT EXISTS jobs_by_state ON jobs (state, ord)",
     "CREATE INDEX IF NOT EXISTS jobs_queued ON jobs (priority DESC, ord) WHERE state = 'queued'",
@@ -53,10 +60,16 @@ constexpr const char* kSchema[] = {
 
 constexpr const char* kAll =
     "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, resumed_from_step, scene, summary FROM jobs ";
+    "steps_total, frames, attempts, error, resumed_from_step, scene, summary, batch, batch_index "
+    "FROM jobs ";
 constexpr const char* kLight =
     "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, resumed_from_step, '', '' FROM jobs ";
+    "steps_total, frames, attempts, error, resumed_from_step, '', '', batch, batch_index FROM "
+    "jobs ";
+constexpr const char* kRuns =
+    "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
+    "steps_total, frames, attempts, error, resumed_from_step, '', summary, batch, batch_index "
+    "FROM jobs ";
 constexpr const char* kFinished = "state IN ('succeeded', 'failed', 'cancelled')";
 // The database's clock, so that the daemons' clocks need not agree for leases to hold.
 constexpr const char* kNow = "extract(epoch FROM clock_timestamp())::double precision";
@@ -81,6 +94,8 @@ JobRecord read_record(const pg::Result& r, int row) {
   job.resumed_from_step = r.optional_int64(row, 13);
   job.scene = r.text(row, 14);
   job.summary = r.text(row, 15);
+  job.batch = r.text(row, 16);  // "" for NULL
+  job.batch_index = r.int64(row, 17);
   return job;
 }
 
@@ -301,6 +316,51 @@ std::int64_t PostgresStore::insert(const JobRecord& job) {
     notify(db, 'q', "-", "-");
   });
   return order;
+}
+
+std::vector<std::int64_t> PostgresStore::insert_batch(std::string_view id, std::string_view spec,
+                                                      double now,
+                                                      const std::vector<JobRecord>& jobs) {
+  std::vector<std::int64_t> orders;
+  write([&](pg::Connection& db) {
+    db.exec("INSERT INTO batches (id, spec, submitted_at) VALUES ($1, $2, $3)",
+            pg::Params().add(id).add(spec).add(now));
+    for (const JobRecord& job : jobs) {
+      const pg::Result r = db.exec(
+          "INSERT INTO jobs (id, ord, priority, state, name, scene, submitted_at, steps_total, "
+          "batch, batch_index) VALUES ($1, nextval('jobs_ord'), $2, $3, $4, $5, $6, $7, $8, $9) "
+          "RETURNING ord",
+          pg::Params()
+              .add(job.id)
+              .add(job.priority)
+              .add(to_string(job.state))
+              .add(job.name)
+              .add(job.scene)
+              .add(job.submitted_at)
+              .add(job.steps_total)
+              .add(job.batch)
+              .add(job.batch_index));
+      orders.push_back(r.int64(0, 0));
+    }
+    notify(db, 'q', "-", "-");
+  });
+  return orders;
+}
+
+std::optional<std::string> PostgresStore::batch(std::string_view id) const {
+  const Borrowed b(*this);
+  const pg::Result r = b.db().exec("SELECT spec FROM batches WHERE id = $1", pg::Params().add(id));
+  if (r.rows() == 0) return std::nullopt;
+  return r.text(0, 0);
+}
+
+std::vector<JobRecord> PostgresStore::batch_jobs(std::string_view id) const {
+  const Borrowed b(*this);
+  const pg::Result r = b.db().exec(sql(kRuns, "WHERE batch = $1 ORDER BY batch_index").c_str(),
+                                   pg::Params().add(id));
+  std::vector<JobRecord> jobs;
+  for (int i = 0; i < r.rows(); ++i) jobs.push_back(read_record(r, i));
+  return jobs;
 }
 
 std::optional<JobCheckpoint> PostgresStore::start_claimed(pg::Connection& db, std::string_view id,
@@ -564,7 +624,7 @@ std::int64_t PostgresStore::prune(std::int64_t keep) {
 }
 
 std::int64_t PostgresStore::delete_beyond(pg::Connection& db, std::int64_t keep) {
-  const std::string beyond = sql("(SELECT id FROM jobs WHERE ", kFinished,
+  const std::string beyond = sql("(SELECT id FROM jobs WHERE batch IS NULL AND ", kFinished,
                                  " ORDER BY finished_at DESC, ord DESC OFFSET $1)");
   for (const char* table : {"frames", "checkpoints"}) {
     db.exec(sql("DELETE FROM ", table, " WHERE job_id IN " + beyond).c_str(),

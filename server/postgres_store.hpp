@@ -48,6 +48,10 @@ class PostgresStore final : public JobStore {
   // Writes throw StoreUnwritable (pg::Error::transient), pg::Error for anything else, and the
   // writes of a running job LeaseLost when this daemon no longer holds it.
   std::int64_t insert(const JobRecord& job) override;
+  std::vector<std::int64_t> insert_batch(std::string_view id, std::string_view spec, double now,
+                                         const std::vector<JobRecord>& jobs) override;
+  std::optional<std::string> batch(std::string_view id) const override;
+  std::vector<JobRecord> batch_jobs(std::string_view id) const override;
   // Claims this job, whatever its place in the queue.
   std::optional<JobCheckpoint> start(std::string_view id, double now) override;
   void save_checkpoint(std::string_view id, std::int64_t step, std::int64_t frames,

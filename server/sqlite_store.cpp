@@ -8,9 +8,9 @@
 namespace grainstorm::server {
 namespace {
 
-// Version 1 added jobs.crashes, version 2 jobs.resumed_from_step and the checkpoints; an older
-// store gets what it lacks on open.
-constexpr int kSchemaVersion = 2;
+// Version 1 added jobs.crashes, version 2 jobs.resumed_from_step and the checkpoints, version 3
+// the batches; an older store gets what it lacks on open.
+constexpr int kSchemaVersion = 3;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS jobs (
@@ -30,9 +30,17 @@ CREATE TABLE IF NOT EXISTS jobs (
   error TEXT NOT NULL DEFAULT '',
   summary TEXT NOT NULL DEFAULT '',
   crashes INTEGER NOT NULL DEFAULT 0,
-  resumed_from_step INTEGER
+  resumed_from_step INTEGER,
+  batch TEXT,
+  batch_index INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX IF NOT EXISTS jobs_by_state ON jobs (state, ord);
+CREATE INDEX IF NOT EXISTS jobs_by_batch ON jobs (batch, batch_index) WHERE batch IS NOT NULL;
+CREATE TABLE IF NOT EXISTS batches (
+  id TEXT PRIMARY KEY,
+  spec TEXT NOT NULL,
+  submitted_at REAL NOT NULL
+);
 CREATE TABLE IF NOT EXISTS frames (
   job_id TEXT NOT NULL,
   seq INTEGER NOT NULL,
@@ -50,10 +58,17 @@ CREATE TABLE IF NOT EXISTS checkpoints (
 // Column lists: the full record, and the listing one (scene and summary left out).
 constexpr const char* kAll =
     "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, resumed_from_step, scene, summary FROM jobs ";
+    "steps_total, frames, attempts, error, resumed_from_step, scene, summary, batch, batch_index "
+    "FROM jobs ";
 constexpr const char* kLight =
     "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, resumed_from_step, '', '' FROM jobs ";
+    "steps_total, frames, attempts, error, resumed_from_step, '', '', batch, batch_index FROM "
+    "jobs ";
+// A batch's runs: with their summaries, without their scenes.
+constexpr const char* kRuns =
+    "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
+    "steps_total, frames, attempts, error, resumed_from_step, '', summary, batch, batch_index "
+    "FROM jobs ";
 
 constexpr const char* kFinished = "state IN ('succeeded', 'failed', 'cancelled')";
 
@@ -78,6 +93,8 @@ JobRecord read_record(const sqlite::Statement& row) {
   job.resumed_from_step = row.optional_int64(13);
   job.scene = row.text(14);
   job.summary = row.text(15);
+  job.batch = row.text(16);  // "" for NULL
+  job.batch_index = row.int64(17);
   return job;
 }
 
@@ -159,6 +176,10 @@ void SqliteStore::migrate() {
   if (has_jobs_table(db_) && version < 2) {
     db_.exec("ALTER TABLE jobs ADD COLUMN resumed_from_step INTEGER");
   }
+  if (has_jobs_table(db_) && version < 3) {
+    db_.exec("ALTER TABLE jobs ADD COLUMN batch TEXT");
+    db_.exec("ALTER TABLE jobs ADD COLUMN batch_index INTEGER NOT NULL DEFAULT 0");
+  }
   db_.exec(kSchema);
   db_.exec(("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
   tx.commit();
@@ -205,6 +226,54 @@ std::int64_t SqliteStore::insert(const JobRecord& job) {
     order = st.int64(0);
   });
   return order;
+}
+
+std::vector<std::int64_t> SqliteStore::insert_batch(std::string_view id, std::string_view spec,
+                                                    double now,
+                                                    const std::vector<JobRecord>& jobs) {
+  std::vector<std::int64_t> orders;
+  write([&] {
+    sqlite::Transaction tx(db_);
+    sqlite::Statement(db_, "INSERT INTO batches (id, spec, submitted_at) VALUES (?, ?, ?)")
+        .bind(1, id)
+        .bind(2, spec)
+        .bind(3, now)
+        .run();
+    sqlite::Statement first(db_, "SELECT COALESCE(MAX(ord), 0) + 1 FROM jobs");
+    first.step();
+    std::int64_t order = first.int64(0);
+    sqlite::Statement st(db_,
+                         "INSERT INTO jobs (id, ord, priority, state, name, scene, submitted_at, "
+                         "steps_total, batch, batch_index) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const JobRecord& job : jobs) {
+      st.bind(1, job.id).bind(2, order).bind(3, job.priority).bind(4, to_string(job.state));
+      st.bind(5, job.name).bind(6, job.scene).bind(7, job.submitted_at).bind(8, job.steps_total);
+      st.bind(9, job.batch).bind(10, job.batch_index);
+      st.run();
+      st.reset();
+      orders.push_back(order++);
+    }
+    tx.commit();
+  });
+  return orders;
+}
+
+std::optional<std::string> SqliteStore::batch(std::string_view id) const {
+  const Reader reader(*this);
+  sqlite::Statement st(reader.db(), "SELECT spec FROM batches WHERE id = ?");
+  st.bind(1, id);
+  if (!st.step()) return std::nullopt;
+  return st.text(0);
+}
+
+std::vector<JobRecord> SqliteStore::batch_jobs(std::string_view id) const {
+  const Reader reader(*this);
+  sqlite::Statement st(reader.db(),
+                       (std::string(kRuns) + "WHERE batch = ? ORDER BY batch_index").c_str());
+  st.bind(1, id);
+  std::vector<JobRecord> jobs;
+  while (st.step()) jobs.push_back(read_record(st));
+  return jobs;
 }
 
 std::optional<JobRecord> SqliteStore::find(std::string_view id) const {
@@ -400,8 +469,8 @@ std::int64_t SqliteStore::prune(std::int64_t keep) {
 }
 
 std::int64_t SqliteStore::delete_beyond(std::int64_t keep) {
-  const std::string beyond = std::string("(SELECT id FROM jobs WHERE ") + kFinished +
-                             " ORDER BY finished_at DESC, ord DESC LIMIT -1 OFFSET ?)";
+  const std::string beyond = std::string("(SELECT id FROM jobs WHERE batch IS NULL AND ") +
+                             kFinished + " ORDER BY finished_at DESC, ord DESC LIMIT -1 OFFSET ?)";
   for (const char* table : {"frames", "checkpoints"}) {
     sqlite::Statement(db_,
                       ("DELETE FROM " + std::string(table) + " WHERE job_id IN " + beyond).c_str())

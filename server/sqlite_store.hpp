@@ -35,6 +35,10 @@ class SqliteStore final : public JobStore {
 
   // Writes throw StoreUnwritable (SQLITE_FULL, SQLITE_BUSY), sqlite::Error for anything else.
   std::int64_t insert(const JobRecord& job) override;
+  std::vector<std::int64_t> insert_batch(std::string_view id, std::string_view spec, double now,
+                                         const std::vector<JobRecord>& jobs) override;
+  std::optional<std::string> batch(std::string_view id) const override;
+  std::vector<JobRecord> batch_jobs(std::string_view id) const override;
   std::optional<JobCheckpoint> start(std::string_view id, double now) override;
   void save_checkpoint(std::string_view id, std::int64_t step, std::int64_t frames,
                        std::string_view body) override;

@@ -92,11 +92,17 @@ void write_runs_csv_row(std::ostream& out, const RunSpec& spec, const RunResult&
 }
 
 nlohmann::json run_json(const RunSpec& spec, const RunResult& r) {
-  return {{"index", spec.index},
-          {"point", spec.point},
-          {"seed", spec.seed},
-          {"at", point_json(spec.at)},
-          {"name", spec.scene.name},
+  nlohmann::json j = result_json(r);
+  j.update({{"index", spec.index},
+            {"point", spec.point},
+            {"seed", spec.seed},
+            {"at", point_json(spec.at)},
+            {"name", spec.scene.name}});
+  return j;
+}
+
+nlohmann::json result_json(const RunResult& r) {
+  return {{"index", r.index},
           {"grains", r.grains},
           {"steps", r.steps},
           {"time", r.time},
@@ -105,6 +111,30 @@ nlohmann::json run_json(const RunSpec& spec, const RunResult& r) {
           {"plateau", plateau_cell(r)},
           {"metrics", metrics_json(r.metrics)},
           {"profiles", profiles_json(r.profiles)}};
+}
+
+RunResult run_from_json(const nlohmann::json& run) {
+  const auto estimate = [](const nlohmann::json& e) {
+    return Estimate{e.at("mean").get<double>(), e.at("stderr").get<double>(),
+                    e.value("samples", std::int64_t{0})};
+  };
+  RunResult r;
+  r.index = run.at("index").get<int>();
+  r.grains = run.at("grains").get<std::int64_t>();
+  r.steps = run.at("steps").get<std::int64_t>();
+  r.time = run.at("time").get<double>();
+  r.wall_seconds = run.at("wall_seconds").get<double>();
+  r.measured_from = run.at("measured_from").get<std::int64_t>();
+  const std::string plateau = run.at("plateau").get<std::string>();
+  if (!plateau.empty()) r.plateau_reached = plateau == "reached";
+  for (const auto& [name, e] : run.at("metrics").items()) r.metrics.push_back({name, estimate(e)});
+  for (const auto& [name, p] : run.at("profiles").items()) {
+    Profile profile{name, p.at("slice").get<double>(), {}};
+    for (std::size_t k = 0; k < p.at("mean").size(); ++k)
+      profile.values.push_back({p.at("mean")[k].get<double>(), p.at("stderr")[k].get<double>(), 0});
+    r.profiles.push_back(std::move(profile));
+  }
+  return r;
 }
 
 void write_points_csv(std::ostream& out, const std::vector<PointResult>& points) {

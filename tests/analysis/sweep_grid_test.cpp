@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "grainstorm/analysis/sweep_grid_json.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 
 namespace grainstorm::analysis {
@@ -84,6 +85,30 @@ TEST(SweepGrid, AnInvalidPointNamesItsRun) {
     EXPECT_EQ(e.path(), "/effects/field/levitation_charge");
     EXPECT_NE(e.reason().find("base/"), std::string::npos) << e.reason();
   }
+}
+
+TEST(SweepGrid, JsonRoundTripsAndBadMembersNameTheirPath) {
+  const auto grid = nlohmann::json::parse(R"({"layers": [1, 2.5], "qstar": [10], "rule": ["erase"],
+    "reentry": ["wait", "immediate"], "box": [8], "sides": ["walls"], "seeds": 3, "first_seed": 4,
+    "steps": 500, "warmup_steps": 100, "every": 50, "until_plateau": 0.1})");
+  EXPECT_EQ(to_json(grid_from_json(grid)), grid);
+  const auto plan = expand(kBase, grid_from_json(grid));
+  EXPECT_EQ(plan.runs.size(), 2u * 2u * 3u);
+  EXPECT_EQ(plan.runs[0].seed, 4u);
+  const auto refused = [](const char* text) {
+    try {
+      grid_from_json(nlohmann::json::parse(text), "/grid");
+    } catch (const protocol::ValidationError& e) {
+      return e.path();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refused(R"({"rule": ["share", "spread"]})"), "/grid/rule/1");
+  EXPECT_EQ(refused(R"({"layers": []})"), "/grid/layers");
+  EXPECT_EQ(refused(R"({"layers": [1, "2"]})"), "/grid/layers/1");
+  EXPECT_EQ(refused(R"({"seeds": 0})"), "/grid/seeds");
+  EXPECT_EQ(refused(R"({"depth": [1]})"), "/grid/depth");
+  EXPECT_EQ(refused(R"([1])"), "/grid");
 }
 
 }  // namespace

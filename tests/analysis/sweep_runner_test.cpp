@@ -63,6 +63,29 @@ TEST(SweepRunner, EnsembleMeansAverageTheSeeds) {
   EXPECT_EQ(points[0].profiles.front().name, "phi");
 }
 
+// What a daemon's sweep run reports (run_json) gives back the same rows, points and fits.
+TEST(SweepRunner, RunJsonReadsBackToTheSameFiles) {
+  const SweepPlan plan = tiny_plan();
+  const auto runs = run_sweep(plan, RunnerOptions{}, [](const RunSpec&, const RunResult&) {});
+  std::vector<RunResult> read;
+  std::ostringstream csv, csv_read;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    read.push_back(run_from_json(run_json(plan.runs[i], runs[i])));
+    EXPECT_EQ(run_json(plan.runs[i], read.back()), run_json(plan.runs[i], runs[i]));
+    write_runs_csv_row(csv, plan.runs[i], runs[i]);
+    write_runs_csv_row(csv_read, plan.runs[i], read.back());
+  }
+  EXPECT_EQ(csv_read.str(), csv.str());
+  const auto points = aggregate(plan, runs);
+  const auto points_read = aggregate(plan, read);
+  EXPECT_EQ(points_json(points_read), points_json(points));
+  std::ostringstream pcsv, pcsv_read;
+  write_points_csv(pcsv, points);
+  write_points_csv(pcsv_read, points_read);
+  EXPECT_EQ(pcsv_read.str(), pcsv.str());
+  EXPECT_EQ(fits_json(fit_depth_groups(points_read)), fits_json(fit_depth_groups(points)));
+}
+
 TEST(SweepRunner, RunsCsvHasOneColumnPerHeaderName) {
   const SweepPlan plan = tiny_plan();
   const RunResult r = run_one(plan.runs[0], true);

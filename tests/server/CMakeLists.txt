@@ -29,7 +29,8 @@ add_executable(server_daemon_tests
   crash_classes_test.cpp
   starvation_test.cpp
   checkpoint_test.cpp
-  fleet_test.cpp)
+  fleet_test.cpp
+  batch_test.cpp)
 target_include_directories(server_daemon_tests PRIVATE ../cli)
 target_compile_definitions(server_daemon_tests PRIVATE
   GRAINSTORMD="$<TARGET_FILE:grainstormd>" GRAINSTORM_CLI="$<TARGET_FILE:grainstorm>")
