@@ -4,6 +4,8 @@
 //   3. the re-queue latency: from kill -9 of the daemon running a job to the job running again on
 //      another, against the lease.
 // Run by bench/fleet.sh, which starts a throwaway cluster and sets $GRAINSTORM_TEST_PG_HOST.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -37,14 +39,15 @@ void wait_all_finished(st::RpcSocket& client, std::size_t count) {
   for (;;) {
     const json listed = result_of(client, "job.list", {{"limit", 1000}, {"state", "succeeded"}});
     if (listed.at("jobs").size() >= count) return;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
 }
 
 // A database of its own per measurement, so that each starts empty.
 std::string fresh_store(const std::string& tag) {
   static int made = 0;
-  return st::store_uri("/bench/fleet/" + tag + "/" + std::to_string(made++));
+  return st::store_uri("/bench/fleet/" + std::to_string(getpid()) + "/" + tag + "/" +
+                       std::to_string(made++));
 }
 
 struct Fleet {
@@ -74,14 +77,20 @@ void throughput() {
   std::printf("1. batch throughput: %zu jobs of 60 grains x 100000 steps, one worker per daemon\n",
               scenes.size());
   double one = 0.0;
+  {
+    Fleet fleet;
+    fleet.add({});
+    one = run_batch(fleet, scenes);
+    std::printf("   1 daemon on SQLite:      %6.2f s, %5.2f jobs/s\n", one,
+                static_cast<double>(scenes.size()) / one);
+  }
   for (int daemons = 1; daemons <= 3; ++daemons) {
     Fleet fleet;
     const std::string store = fresh_store("throughput");
     for (int k = 0; k < daemons; ++k) fleet.add({"--store", store});
     const double wall = run_batch(fleet, scenes);
-    if (daemons == 1) one = wall;
-    std::printf("   %d daemon(s): %6.2f s, %5.2f jobs/s, x%.2f against one\n", daemons, wall,
-                static_cast<double>(scenes.size()) / wall, one / wall);
+    std::printf("   %d daemon(s) on PostgreSQL: %6.2f s, %5.2f jobs/s, x%.2f against SQLite\n",
+                daemons, wall, static_cast<double>(scenes.size()) / wall, one / wall);
   }
 }
 

@@ -7,6 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cluster="$(mktemp -d /tmp/grainstorm-pg-bench-XXXXXX)"
 trap 'scripts/pg-test-cluster.sh stop "$cluster"' EXIT
-scripts/pg-test-cluster.sh start "$cluster" >/dev/null
+# PostgreSQL's defaults (fsync, synchronous_commit on): each commit waits for the disk.
+GRAINSTORM_PG_FSYNC=on scripts/pg-test-cluster.sh start "$cluster" >/dev/null
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
 GRAINSTORM_TEST_PG_HOST="$cluster" build/release/bench/fleet

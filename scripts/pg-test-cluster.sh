@@ -18,9 +18,11 @@ case "$action" in
     mkdir -p "$dir"
     [ "$(id -u)" -eq 0 ] && chown nobody "$dir"
     as_owner "$bin/initdb" -D "$dir" -U grainstorm --auth=trust --no-sync >/dev/null
-    # fsync off: a test kills daemons, never this server, and the tests run faster.
+    # fsync off unless GRAINSTORM_PG_FSYNC=on: a test kills daemons, never this server, and the
+    # tests run faster; a benchmark measures what a user's server does.
     as_owner "$bin/pg_ctl" -D "$dir" -l "$dir/server.log" -w \
-      -o "-k $dir -c listen_addresses='' -c fsync=off -c max_connections=300" start >/dev/null
+      -o "-k $dir -c listen_addresses='' -c fsync=${GRAINSTORM_PG_FSYNC:-off} -c max_connections=300" \
+      start >/dev/null
     echo "postgresql:///postgres?host=$dir&user=grainstorm"
     ;;
   stop)
