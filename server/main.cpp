@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <future>
 #include <iostream>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -89,6 +90,9 @@ int serve(gs::Options& options) {
   gs::JobManager jobs(*store, hub, queue, options.jobs, options.policy, fleet ? &*fleet : nullptr);
   jobs.recover();
   if (fleet) fleet->start(jobs.fleet_local());
+  // The tender calls into `jobs`: it stops before `jobs` goes, however serve() leaves.
+  const std::unique_ptr<gs::Fleet, void (*)(gs::Fleet*)> tender(fleet ? &*fleet : nullptr,
+                                                                [](gs::Fleet* f) { f->stop(); });
 
   asio::io_context io;
   const asio::ip::tcp::endpoint endpoint(asio::ip::make_address(options.listen), options.port);
