@@ -5,8 +5,12 @@
 #include <limits>
 #include <utility>
 
+#include "store_sql.hpp"
+
 namespace grainstorm::server {
 namespace {
+
+using namespace store_sql;
 
 constexpr int kSchemaVersion = 1;
 
@@ -58,19 +62,6 @@ constexpr const char* kSchema[] = {
     "CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)",
 };
 
-constexpr const char* kAll =
-    "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, resumed_from_step, scene, summary, batch, batch_index "
-    "FROM jobs ";
-constexpr const char* kLight =
-    "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, resumed_from_step, '', '', batch, batch_index FROM "
-    "jobs ";
-constexpr const char* kRuns =
-    "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, resumed_from_step, '', summary, batch, batch_index "
-    "FROM jobs ";
-constexpr const char* kFinished = "state IN ('succeeded', 'failed', 'cancelled')";
 // The database's clock, so that the daemons' clocks need not agree for leases to hold.
 constexpr const char* kNow = "extract(epoch FROM clock_timestamp())::double precision";
 
@@ -301,35 +292,19 @@ std::int64_t PostgresStore::count(JobState state) const {
 std::int64_t PostgresStore::insert(const JobRecord& job) {
   std::int64_t order = 0;
   write([&](pg::Connection& db) {
-    const pg::Result r = db.exec(
-        "INSERT INTO jobs (id, ord, priority, state, name, scene, submitted_at, steps_total) "
-        "VALUES ($1, nextval('jobs_ord'), $2, $3, $4, $5, $6, $7) RETURNING ord",
-        pg::Params()
-            .add(job.id)
-            .add(job.priority)
-            .add(to_string(job.state))
-            .add(job.name)
-            .add(job.scene)
-            .add(job.submitted_at)
-            .add(job.steps_total));
-    order = r.int64(0, 0);
+    order = insert_job(db, job);
     notify(db, 'q', "-", "-");
   });
   return order;
 }
 
-std::vector<std::int64_t> PostgresStore::insert_batch(std::string_view id, std::string_view spec,
-                                                      double now,
-                                                      const std::vector<JobRecord>& jobs) {
-  std::vector<std::int64_t> orders;
-  write([&](pg::Connection& db) {
-    db.exec("INSERT INTO batches (id, spec, submitted_at) VALUES ($1, $2, $3)",
-            pg::Params().add(id).add(spec).add(now));
-    for (const JobRecord& job : jobs) {
-      const pg::Result r = db.exec(
+// Inside a write: the next of the shared sequence, and a batch column NULL for a job of no batch.
+std::int64_t PostgresStore::insert_job(pg::Connection& db, const JobRecord& job) {
+  return db
+      .exec(
           "INSERT INTO jobs (id, ord, priority, state, name, scene, submitted_at, steps_total, "
-          "batch, batch_index) VALUES ($1, nextval('jobs_ord'), $2, $3, $4, $5, $6, $7, $8, $9) "
-          "RETURNING ord",
+          "batch, batch_index) VALUES ($1, nextval('jobs_ord'), $2, $3, $4, $5, $6, $7, "
+          "NULLIF($8, ''), $9) RETURNING ord",
           pg::Params()
               .add(job.id)
               .add(job.priority)
@@ -339,9 +314,18 @@ std::vector<std::int64_t> PostgresStore::insert_batch(std::string_view id, std::
               .add(job.submitted_at)
               .add(job.steps_total)
               .add(job.batch)
-              .add(job.batch_index));
-      orders.push_back(r.int64(0, 0));
-    }
+              .add(job.batch_index))
+      .int64(0, 0);
+}
+
+std::vector<std::int64_t> PostgresStore::insert_batch(std::string_view id, std::string_view spec,
+                                                      double now,
+                                                      const std::vector<JobRecord>& jobs) {
+  std::vector<std::int64_t> orders;
+  write([&](pg::Connection& db) {
+    db.exec("INSERT INTO batches (id, spec, submitted_at) VALUES ($1, $2, $3)",
+            pg::Params().add(id).add(spec).add(now));
+    for (const JobRecord& job : jobs) orders.push_back(insert_job(db, job));
     notify(db, 'q', "-", "-");
   });
   return orders;

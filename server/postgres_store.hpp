@@ -109,7 +109,8 @@ class PostgresStore final : public JobStore {
   void give_back(std::unique_ptr<pg::Connection> db) const;
   void write(const std::function<void(pg::Connection&)>& body);
   void notify(pg::Connection& db, char kind, std::string_view arg, std::string_view id) const;
-  void hold(pg::Connection& db, std::string_view id) const;  // or LeaseLost
+  void hold(pg::Connection& db, std::string_view id) const;           // or LeaseLost
+  std::int64_t insert_job(pg::Connection& db, const JobRecord& job);  // inside a write
   std::optional<JobCheckpoint> start_claimed(pg::Connection& db, std::string_view id, double now);
   void put_checkpoint(pg::Connection& db, std::string_view id, std::int64_t step,
                       std::int64_t frames, std::string_view body);

@@ -89,11 +89,6 @@ void Statement::run() {
   }
 }
 
-void Statement::reset() {
-  sqlite3_reset(stmt_);
-  sqlite3_clear_bindings(stmt_);
-}
-
 std::int64_t Statement::int64(int column) const {
   return sqlite3_column_int64(stmt_, column);
 }

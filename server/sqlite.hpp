@@ -57,9 +57,8 @@ class Statement {
   Statement& bind(int index, const std::optional<std::int64_t>& value);
   Statement& bind_blob(int index, std::string_view bytes);
 
-  bool step();   // true while a row is available
-  void run();    // steps a statement that returns no rows
-  void reset();  // for running it again with new bindings
+  bool step();  // true while a row is available
+  void run();   // steps a statement that returns no rows
 
   std::int64_t int64(int column) const;
   double real(int column) const;

@@ -5,8 +5,12 @@
 #include <limits>
 #include <utility>
 
+#include "store_sql.hpp"
+
 namespace grainstorm::server {
 namespace {
+
+using namespace store_sql;
 
 // Version 1 added jobs.crashes, version 2 jobs.resumed_from_step and the checkpoints, version 3
 // the batches; an older store gets what it lacks on open.
@@ -54,23 +58,6 @@ CREATE TABLE IF NOT EXISTS checkpoints (
   body BLOB NOT NULL
 );
 )sql";
-
-// Column lists: the full record, and the listing one (scene and summary left out).
-constexpr const char* kAll =
-    "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, resumed_from_step, scene, summary, batch, batch_index "
-    "FROM jobs ";
-constexpr const char* kLight =
-    "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, resumed_from_step, '', '', batch, batch_index FROM "
-    "jobs ";
-// A batch's runs: with their summaries, without their scenes.
-constexpr const char* kRuns =
-    "SELECT id, ord, priority, state, name, submitted_at, started_at, finished_at, steps_done, "
-    "steps_total, frames, attempts, error, resumed_from_step, '', summary, batch, batch_index "
-    "FROM jobs ";
-
-constexpr const char* kFinished = "state IN ('succeeded', 'failed', 'cancelled')";
 
 // Readers kept open between reads; more are opened while more threads read at once.
 constexpr std::size_t kIdleReaders = 8;
@@ -215,17 +202,21 @@ void SqliteStore::write(const std::function<void()>& body) {
 
 std::int64_t SqliteStore::insert(const JobRecord& job) {
   std::int64_t order = 0;
-  write([&] {
-    sqlite::Statement st(db_,
-                         "INSERT INTO jobs (id, ord, priority, state, name, scene, submitted_at, "
-                         "steps_total) VALUES (?, (SELECT COALESCE(MAX(ord), 0) + 1 FROM jobs), "
-                         "?, ?, ?, ?, ?, ?) RETURNING ord");
-    st.bind(1, job.id).bind(2, job.priority).bind(3, to_string(job.state));
-    st.bind(4, job.name).bind(5, job.scene).bind(6, job.submitted_at).bind(7, job.steps_total);
-    st.step();
-    order = st.int64(0);
-  });
+  write([&] { order = insert_job(job); });
   return order;
+}
+
+// Inside a write: the next submission order, and a batch column NULL for a job of no batch.
+std::int64_t SqliteStore::insert_job(const JobRecord& job) {
+  sqlite::Statement st(db_,
+                       "INSERT INTO jobs (id, ord, priority, state, name, scene, submitted_at, "
+                       "steps_total, batch, batch_index) VALUES (?, (SELECT COALESCE(MAX(ord), 0) "
+                       "+ 1 FROM jobs), ?, ?, ?, ?, ?, ?, NULLIF(?, ''), ?) RETURNING ord");
+  st.bind(1, job.id).bind(2, job.priority).bind(3, to_string(job.state));
+  st.bind(4, job.name).bind(5, job.scene).bind(6, job.submitted_at).bind(7, job.steps_total);
+  st.bind(8, job.batch).bind(9, job.batch_index);
+  st.step();
+  return st.int64(0);
 }
 
 std::vector<std::int64_t> SqliteStore::insert_batch(std::string_view id, std::string_view spec,
@@ -239,20 +230,7 @@ std::vector<std::int64_t> SqliteStore::insert_batch(std::string_view id, std::st
         .bind(2, spec)
         .bind(3, now)
         .run();
-    sqlite::Statement first(db_, "SELECT COALESCE(MAX(ord), 0) + 1 FROM jobs");
-    first.step();
-    std::int64_t order = first.int64(0);
-    sqlite::Statement st(db_,
-                         "INSERT INTO jobs (id, ord, priority, state, name, scene, submitted_at, "
-                         "steps_total, batch, batch_index) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    for (const JobRecord& job : jobs) {
-      st.bind(1, job.id).bind(2, order).bind(3, job.priority).bind(4, to_string(job.state));
-      st.bind(5, job.name).bind(6, job.scene).bind(7, job.submitted_at).bind(8, job.steps_total);
-      st.bind(9, job.batch).bind(10, job.batch_index);
-      st.run();
-      st.reset();
-      orders.push_back(order++);
-    }
+    for (const JobRecord& job : jobs) orders.push_back(insert_job(job));
     tx.commit();
   });
   return orders;

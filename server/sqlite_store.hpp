@@ -64,6 +64,7 @@ class SqliteStore final : public JobStore {
   std::unique_ptr<sqlite::Database> take_reader() const;
   void return_reader(std::unique_ptr<sqlite::Database> db) const;
   void write(const std::function<void()>& body);
+  std::int64_t insert_job(const JobRecord& job);  // inside a write
   void put_checkpoint(std::string_view id, std::int64_t step, std::int64_t frames,
                       std::string_view body);     // inside a write
   std::int64_t delete_beyond(std::int64_t keep);  // inside a write
