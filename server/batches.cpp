@@ -35,15 +35,20 @@ std::int64_t run_count(const an::SweepGrid& g) {
   return static_cast<std::int64_t>(std::min(n, 1e18));
 }
 
-an::SweepPlan plan_of(const json& spec) {
-  return an::expand(spec.at("scene"), an::grid_from_json(spec.at("grid")));
-}
-
-std::vector<JobRecord> runs_of(const JobManager& jobs, const std::string& id) {
-  if (!jobs.store().batch(id)) {
-    throw JobError(JobError::Kind::unknown_job, "no batch \"" + id + "\"");
+// A batch as the store keeps it: its spec (base scene and grid) and its runs in run order.
+struct StoredBatch {
+  std::string spec;
+  std::vector<JobRecord> runs;
+  an::SweepPlan plan() const {
+    const json doc = json::parse(spec);
+    return an::expand(doc.at("scene"), an::grid_from_json(doc.at("grid")));
   }
-  return jobs.store().batch_jobs(id);
+};
+
+StoredBatch load(const JobManager& jobs, const std::string& id) {
+  auto spec = jobs.store().batch(id);
+  if (!spec) throw JobError(JobError::Kind::unknown_job, "no batch \"" + id + "\"");
+  return {std::move(*spec), jobs.store().batch_jobs(id)};
 }
 
 JobRecord run_record(const JobManager& jobs, const std::string& batch, const an::RunSpec& spec,
@@ -99,7 +104,7 @@ json submit_batch(JobManager& jobs, const json& scene, const json& grid, int pri
 }
 
 json batch_status(const JobManager& jobs, const std::string& id) {
-  const std::vector<JobRecord> runs = runs_of(jobs, id);
+  const std::vector<JobRecord> runs = load(jobs, id).runs;
   std::map<std::string, std::int64_t> states;
   for (const JobState s : {JobState::queued, JobState::running, JobState::succeeded,
                            JobState::failed, JobState::cancelled})
@@ -125,7 +130,8 @@ json batch_status(const JobManager& jobs, const std::string& id) {
 }
 
 json batch_result(const JobManager& jobs, const std::string& id) {
-  const std::vector<JobRecord> runs = runs_of(jobs, id);
+  const StoredBatch batch = load(jobs, id);
+  const std::vector<JobRecord>& runs = batch.runs;
   for (const JobRecord& run : runs) {
     if (!is_terminal(run.state)) {
       throw JobError::not_finished(run.state, "batch " + id + " has runs " +
@@ -133,7 +139,7 @@ json batch_result(const JobManager& jobs, const std::string& id) {
                                                   " (batch.status counts them)");
     }
   }
-  const an::SweepPlan plan = plan_of(json::parse(*jobs.store().batch(id)));
+  const an::SweepPlan plan = batch.plan();
   std::vector<an::RunResult> results(plan.runs.size());
   json failed = json::array();
   std::ostringstream runs_csv;
@@ -167,11 +173,11 @@ json batch_result(const JobManager& jobs, const std::string& id) {
 
 json batch_runs(const JobManager& jobs, const std::string& id, std::int64_t from,
                 std::int64_t limit) {
-  const std::vector<JobRecord> runs = runs_of(jobs, id);
-  const an::SweepPlan plan = plan_of(json::parse(*jobs.store().batch(id)));
+  const StoredBatch batch = load(jobs, id);
+  const an::SweepPlan plan = batch.plan();
   json out = json::array();
   std::optional<std::int64_t> next;
-  for (const JobRecord& run : runs) {
+  for (const JobRecord& run : batch.runs) {
     if (run.batch_index < from || run.state != JobState::succeeded) continue;
     if (static_cast<std::int64_t>(out.size()) == limit) {
       next = run.batch_index;
@@ -185,7 +191,7 @@ json batch_runs(const JobManager& jobs, const std::string& id, std::int64_t from
 }
 
 json cancel_batch(JobManager& jobs, const std::string& id) {
-  for (const JobRecord& run : runs_of(jobs, id)) {
+  for (const JobRecord& run : load(jobs, id).runs) {
     if (!is_terminal(run.state)) jobs.cancel(run.id);
   }
   return batch_status(jobs, id);
