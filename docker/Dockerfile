@@ -25,11 +25,11 @@ COPY --from=build /src/scenes /usr/local/share/grainstorm/scenes
 
 USER grainstorm
 VOLUME ["/var/lib/grainstorm"]
-EXPOSE 7878
+EXPOSE 7878 8080
 ENV GRAINSTORM_SERVER=127.0.0.1:7878
 # Inside a container the daemon must listen on all interfaces to be reachable through a published
 # port; publish it on the host's loopback (compose.yaml does) or set --token-file.
 ENTRYPOINT ["/usr/local/bin/grainstormd", "--listen", "0.0.0.0", "--port", "7878", \
-            "--data", "/var/lib/grainstorm"]
+            "--http-port", "8080", "--data", "/var/lib/grainstorm"]
 HEALTHCHECK --interval=30s --timeout=5s --start-period=5s --retries=3 \
     CMD ["/usr/local/bin/grainstorm", "info", "--server", "127.0.0.1:7878"]

@@ -56,6 +56,7 @@ services:
     command: ["--workers", "2"]
     ports:
       - "127.0.0.1:7878:7878"  # loopback only; put a TLS proxy in front for remote clients
+      - "127.0.0.1:8080:8080"  # the read-only HTTP port: dashboard, /metrics
     volumes:
       - grainstorm-data:/var/lib/grainstorm
     # SIGTERM lets running jobs reach a step boundary and be re-queued; allow it the time.

@@ -3,10 +3,11 @@
 # build stage runs this same script.
 set -euo pipefail
 # clang and libclang-rt-dev (libFuzzer, the sanitizers' runtimes for clang) build the fuzzers;
-# postgresql is the server the fleet tests start in a temporary directory.
+# postgresql is the server the fleet tests start in a temporary directory; chromium opens the
+# dashboard in the browser test and promtool (prometheus) checks /metrics.
 packages=(cmake ninja-build g++ libboost-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libsqlite3-dev libpq-dev pkgconf
-          clang libclang-rt-dev postgresql)
+          clang libclang-rt-dev postgresql chromium prometheus)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

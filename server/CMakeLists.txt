@@ -5,6 +5,11 @@ find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET GLOBAL libpq)
 
+# The dashboard page is compiled in: the daemon serves it with no file beside it.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/dashboard.html DASHBOARD_HTML)
+configure_file(dashboard_page.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/dashboard_page.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS dashboard.html)
+
 # The daemon without its sockets (store, jobs, dispatch, methods), and with them (sessions, the
 # listener): the fuzzers need only the first.
 add_library(grainstorm_rpc STATIC
@@ -12,6 +17,8 @@ add_library(grainstorm_rpc STATIC
   dispatcher.cpp
   fleet.cpp
   frame_hub.cpp
+  http_routes.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/dashboard_page.cpp
   job.cpp
   job_manager.cpp
   job_queue.cpp
@@ -20,6 +27,7 @@ add_library(grainstorm_rpc STATIC
   line_framer.cpp
   message_line.cpp
   methods.cpp
+  metrics.cpp
   notifications.cpp
   options.cpp
   params.cpp
@@ -27,7 +35,8 @@ add_library(grainstorm_rpc STATIC
   postgres_store.cpp
   rpc_errors.cpp
   sqlite.cpp
-  sqlite_store.cpp)
+  sqlite_store.cpp
+  watch_set.cpp)
 target_include_directories(grainstorm_rpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(grainstorm_rpc PUBLIC GRAINSTORM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(grainstorm_rpc
@@ -35,7 +44,12 @@ target_link_libraries(grainstorm_rpc
          CLI11::CLI11 Threads::Threads
   PRIVATE grainstorm_warnings)
 
-add_library(grainstorm_server STATIC listener.cpp session.cpp)
+add_library(grainstorm_server STATIC
+  event_stream.cpp
+  http_listener.cpp
+  http_session.cpp
+  listener.cpp
+  session.cpp)
 target_compile_definitions(grainstorm_server PUBLIC BOOST_ASIO_NO_DEPRECATED)
 target_link_libraries(grainstorm_server PUBLIC grainstorm_rpc Boost::headers
                       PRIVATE grainstorm_warnings)

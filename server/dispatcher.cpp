@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <exception>
 #include <utility>
 
@@ -144,18 +145,42 @@ std::optional<json> Dispatcher::handle_message(const json& message, Connection& 
   }
 }
 
+// Each call of a known method is counted and timed, however it ends, answer or error.
+class Dispatcher::Timed {
+ public:
+  Timed(Metrics& metrics, const std::string& method) : metrics_(metrics), method_(method) {}
+  ~Timed() {
+    const auto elapsed = std::chrono::steady_clock::now() - start_;
+    metrics_.request("rpc", method_, std::chrono::duration<double>(elapsed).count());
+  }
+  Timed(const Timed&) = delete;
+  Timed& operator=(const Timed&) = delete;
+
+ private:
+  Metrics& metrics_;
+  const std::string& method_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
 json Dispatcher::call(const json& message, Connection& caller) const {
   const std::string& name = message.at("method").get_ref<const std::string&>();
   const auto found = methods_.find(name);
-  if (found == methods_.end()) {
-    throw error_of(rpc::code::method_not_found, "no method \"" + name + "\"");
-  }
+  std::optional<Timed> timed;
+  if (metrics_ && found != methods_.end()) timed.emplace(*metrics_, found->first);
   const auto params = message.find("params");
-  if (params == message.end()) return found->second.method(json::object(), caller);
+  if (params == message.end()) return call(name, json::object(), caller);
   if (!params->is_object()) {
     throw rpc::invalid_params("", "params must be an object (named parameters)");
   }
-  return found->second.method(*params, caller);
+  return call(name, *params, caller);
+}
+
+json Dispatcher::call(std::string_view method, const json& params, Connection& caller) const {
+  const auto found = methods_.find(method);
+  if (found == methods_.end()) {
+    throw error_of(rpc::code::method_not_found, "no method \"" + std::string(method) + "\"");
+  }
+  return found->second.method(params, caller);
 }
 
 }  // namespace grainstorm::server

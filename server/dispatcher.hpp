@@ -12,6 +12,7 @@
 
 #include "connection.hpp"
 #include "message_line.hpp"
+#include "metrics.hpp"
 
 namespace grainstorm::server {
 
@@ -29,7 +30,9 @@ struct DispatchLimits {
 
 class Dispatcher {
  public:
-  explicit Dispatcher(DispatchLimits limits = {}) : limits_(limits) {}
+  // Each request's method and time go to `metrics` when given.
+  explicit Dispatcher(DispatchLimits limits = {}, Metrics* metrics = nullptr)
+      : limits_(limits), metrics_(metrics) {}
 
   // Writes::yes for methods that write to the store: a caller may run those apart from the rest
   // (the session does, so that reads never wait behind writes waiting for the store).
@@ -44,8 +47,14 @@ class Dispatcher {
   // Whether the message (a request, or any request of a batch) calls a method that writes.
   bool writes(const nlohmann::json& message) const;
   std::optional<std::string> handle(const nlohmann::json& message, Connection& caller) const;
+  // Runs one method, not counted in the metrics: its result, or it throws as the method does
+  // (protocol::rpc::Error for the caller's errors; -32601 for an unknown method). The HTTP routes
+  // call the methods this way and count themselves.
+  nlohmann::json call(std::string_view method, const nlohmann::json& params,
+                      Connection& caller) const;
 
  private:
+  class Timed;
   std::optional<std::string> handle_batch(const nlohmann::json& batch, Connection& caller) const;
   std::optional<nlohmann::json> handle_message(const nlohmann::json& message,
                                                Connection& caller) const;
@@ -57,6 +66,7 @@ class Dispatcher {
   };
 
   DispatchLimits limits_;
+  Metrics* metrics_;
   std::map<std::string, Entry, std::less<>> methods_;
 };
 

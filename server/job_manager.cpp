@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
 #include <random>
 #include <utility>
 
@@ -40,23 +41,34 @@ JobError store_unwritable(const StoreUnwritable& e, const std::string& what) {
                                                         "; try again later");
 }
 
+// A stored scene's grains, which the run's particle-steps count.
+std::int64_t grain_count(const std::string& scene) {
+  return protocol::parse_scene(json::parse(scene)).grains.count;
+}
+
 }  // namespace
 
 // Stores and fans out the frames of one run; frames are encoded once for all watchers.
 class JobManager::Hooks final : public RunHooks {
  public:
-  Hooks(JobManager& manager, std::string id, Running& running)
+  Hooks(JobManager& manager, std::string id, Running& running, std::int64_t grains,
+        std::int64_t from_step)
       : manager_(manager),
         id_(std::move(id)),
         running_(running),
-        interval_(protocol::CheckpointInterval::parse(manager.policy_.checkpoint_every)) {}
+        interval_(protocol::CheckpointInterval::parse(manager.policy_.checkpoint_every)),
+        grains_(grains),
+        last_step_(from_step),
+        last_time_(std::chrono::steady_clock::now()) {}
 
   // A frame is streamed only once it is stored. One that cannot be stored before the job is
   // cancelled or the daemon stops is dropped: the run stops at its next step anyway.
   void on_frame(std::int64_t seq, std::int64_t step, std::string frame_json) override {
     const auto store = [&] { manager_.store_.add_frame(id_, seq, step, frame_json); };
     if (!persist(store)) return;
+    manager_.metrics_.frame_stored();
     manager_.hub_.publish_frame(id_, seq, frame_line(id_, frame_json));
+    count_steps(step);
   }
   bool should_stop() override { return running_.cancel || running_.lost || manager_.stopping_; }
 
@@ -79,10 +91,22 @@ class JobManager::Hooks final : public RunHooks {
     }
   }
 
+  // The particle-steps since the last frame, and their rate, for /metrics.
+  void count_steps(std::int64_t step) {
+    const auto now = std::chrono::steady_clock::now();
+    const double seconds = std::chrono::duration<double>(now - last_time_).count();
+    manager_.metrics_.particle_steps(running_.worker, (step - last_step_) * grains_, seconds);
+    last_step_ = step;
+    last_time_ = now;
+  }
+
   JobManager& manager_;
   std::string id_;
   Running& running_;
   protocol::CheckpointInterval interval_;
+  std::int64_t grains_;
+  std::int64_t last_step_;
+  std::chrono::steady_clock::time_point last_time_;
 };
 
 JobManager::JobManager(JobStore& store, FrameHub& hub, JobQueue& queue, JobLimits limits,
@@ -366,21 +390,24 @@ SharedLine JobManager::pause_notice(std::string_view id) const {
 }
 
 void JobManager::work() {
+  const unsigned worker = workers_++;
   if (fleet_) {
-    work_claims();
+    work_claims(worker);
     return;
   }
   std::shared_ptr<Running> running;
-  while (auto job = queue_.pop([&](const QueuedJob& j) { running = claim(j); })) {
+  while (auto job = queue_.pop([&](const QueuedJob& j) { running = claim(j, worker); })) {
     run_guarded(job->id, [&] { run(*job, *running); });
+    metrics_.worker_idle(worker);
   }
 }
 
 // In a fleet the store's claim starts the job, so the run goes on from there.
-void JobManager::work_claims() {
+void JobManager::work_claims(unsigned worker) {
   while (auto claimed = fleet_->next_claim([this] { return stopping_.load(); })) {
-    const std::shared_ptr<Running> running = claim({claimed->id});
+    const std::shared_ptr<Running> running = claim({claimed->id}, worker);
     run_guarded(claimed->id, [&] { run_started(claimed->id, claimed->from, *running); });
+    metrics_.worker_idle(worker);
   }
 }
 
@@ -398,8 +425,9 @@ void JobManager::run_guarded(const std::string& id, const std::function<void()>&
   running_.erase(id);
 }
 
-std::shared_ptr<JobManager::Running> JobManager::claim(const QueuedJob& job) {
+std::shared_ptr<JobManager::Running> JobManager::claim(const QueuedJob& job, unsigned worker) {
   auto running = std::make_shared<Running>();
+  running->worker = worker;
   std::lock_guard lock(running_mutex_);
   running_[job.id] = running;
   return running;
@@ -421,10 +449,15 @@ void JobManager::run_started(const std::string& id, const std::optional<JobCheck
   hub_.publish_state(job.id, JobState::running, state_line(job.id, JobState::running, ""));
   spdlog::info("job {} running (attempt {}{})", job.id, job.attempts,
                from ? ", from step " + std::to_string(from->step) : std::string());
-  Hooks hooks(*this, job.id, running);
+  const auto started = std::chrono::steady_clock::now();
+  Hooks hooks(*this, job.id, running, grain_count(job.scene), from ? from->step : 0);
   const RunOutcome outcome = job.batch.empty() ? run_scene(job.scene, hooks, from)
                                                : run_sweep_scene(job.scene, hooks, job.batch_index);
   if (running.lost) return;
+  if (outcome.end != RunOutcome::End::stopped || running.cancel) {
+    metrics_.job_ended(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+  }
   switch (outcome.end) {
     case RunOutcome::End::completed:
       finish(job.id, JobState::succeeded, "", outcome.summary, outcome.last);

@@ -21,6 +21,7 @@
 #include "job_error.hpp"
 #include "job_queue.hpp"
 #include "job_store.hpp"
+#include "metrics.hpp"
 
 namespace grainstorm::server {
 
@@ -102,6 +103,8 @@ class JobManager {
 
   JobStore& store() const { return store_; }
   FrameHub& hub() const { return hub_; }
+  // The daemon's measurements: the jobs count into them, and so do the ports (metrics.hpp).
+  Metrics& metrics() const { return metrics_; }
 
  private:
   struct Running {
@@ -109,13 +112,14 @@ class JobManager {
     std::atomic<bool> lost{false};      // another daemon holds the job now
     std::optional<std::string> paused;  // guarded by running_mutex_, as is pause_notice
     SharedLine pause_notice;
+    unsigned worker = 0;  // the worker thread that runs it, for its metrics
   };
   class Hooks;
 
   JobRecord make_record(const nlohmann::json& scene, int priority, std::string id) const;
   std::string new_id();
-  std::shared_ptr<Running> claim(const QueuedJob& job);
-  void work_claims();
+  std::shared_ptr<Running> claim(const QueuedJob& job, unsigned worker);
+  void work_claims(unsigned worker);
   void run_guarded(const std::string& id, const std::function<void()>& run);
   void run(const QueuedJob& job, Running& running);
   void run_started(const std::string& id, const std::optional<JobCheckpoint>& from,
@@ -140,6 +144,8 @@ class JobManager {
   const JobPolicy policy_;
   Fleet* const fleet_;
   std::atomic<bool> stopping_{false};
+  std::atomic<unsigned> workers_{0};  // work() loops started, which numbers them
+  mutable Metrics metrics_;
   std::mutex submit_mutex_;  // makes "is this id taken? insert it" one step
   mutable std::mutex running_mutex_;
   std::map<std::string, std::shared_ptr<Running>, std::less<>> running_;

@@ -19,6 +19,8 @@
 #include "dispatcher.hpp"
 #include "fleet.hpp"
 #include "frame_hub.hpp"
+#include "http_listener.hpp"
+#include "http_routes.hpp"
 #include "job_manager.hpp"
 #include "job_queue.hpp"
 #include "listener.hpp"
@@ -73,6 +75,20 @@ std::chrono::milliseconds heartbeat(double lease_seconds) {
       static_cast<long>(std::min(1000.0, lease_seconds * 1000.0 / 3.0)));
 }
 
+std::shared_ptr<gs::HttpListener> start_http(asio::io_context& io, gs::Options& options,
+                                             const gs::HttpRoutes& routes, gs::JobManager& jobs,
+                                             asio::thread_pool& pool) {
+  options.http.request_timeout = options.session.request_timeout;
+  options.http.write_timeout = options.session.write_timeout;
+  options.http.stream_buffer_bytes = options.session.stream_buffer_bytes;
+  const asio::ip::tcp::endpoint endpoint(asio::ip::make_address(options.listen),
+                                         static_cast<unsigned short>(options.http_port));
+  auto http = std::make_shared<gs::HttpListener>(
+      io, endpoint, gs::HttpSession::Port{routes, jobs, pool, options.http, nullptr, nullptr});
+  http->start();
+  return http;
+}
+
 int serve(gs::Options& options) {
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   if (options.workers == 0) options.workers = cores;
@@ -103,13 +119,14 @@ int serve(gs::Options& options) {
         "and delete jobs; there is no TLS either (docs/server.md, Security)",
         options.listen);
   }
-  gs::Dispatcher dispatcher(options.dispatch);
+  jobs.metrics().set_workers(options.workers);
+  gs::Dispatcher dispatcher(options.dispatch, &jobs.metrics());
   std::shared_ptr<gs::Listener> listener;
   const gs::MethodContext context{jobs,
                                   options,
                                   token,
-                                  [&listener] { return listener->connections(); },
-                                  [&listener] { return listener->queued_bytes(); },
+                                  [&listener] { return listener ? listener->connections() : 0; },
+                                  [&listener] { return listener ? listener->queued_bytes() : 0; },
                                   gs::unix_now()};
   gs::add_methods(dispatcher, context);
   asio::thread_pool request_pool(options.request_threads);
@@ -120,6 +137,13 @@ int serve(gs::Options& options) {
     listener = std::make_shared<gs::Listener>(io, pools, endpoint, dispatcher, jobs,
                                               options.session, options.max_connections);
     listener->start();
+  }
+  std::shared_ptr<gs::HttpListener> http;
+  const gs::HttpRoutes routes(
+      dispatcher, context,
+      {[&http] { return http->connections(); }, [&http] { return http->event_streams(); }});
+  if (options.http_port >= 0) {
+    http = start_http(io, options, routes, jobs, request_pool);
   }
 
   std::promise<int> stop_signal;
@@ -140,12 +164,17 @@ int serve(gs::Options& options) {
     spdlog::info("working with {} worker(s), no port open (--no-listen)", options.workers);
     std::cout << "grainstormd working, not listening" << std::endl;
   }
+  if (http) {
+    spdlog::info("HTTP (read-only) on {}:{}", options.listen, http->port());
+    std::cout << "grainstormd http on " << options.listen << ":" << http->port() << std::endl;
+  }
 
   const int signal = stop_signal.get_future().get();
   spdlog::info(
       "signal {}: stopping; running jobs stop at their next step, checkpointed, and are re-queued",
       signal);
   if (listener) listener->stop();
+  if (http) http->stop();
   jobs.stop();
   join(workers);
   if (fleet) fleet->stop();

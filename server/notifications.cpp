@@ -10,13 +10,31 @@ namespace grainstorm::server {
 
 using nlohmann::json;
 
+namespace {
+
+std::string frame_prefix(const std::string& job_id) {
+  std::string prefix = R"({"jsonrpc":"2.0","method":"job.frame","params":{"id":)";
+  prefix += encode(job_id);
+  prefix += R"(,"frame":)";
+  return prefix;
+}
+
+constexpr std::string_view kFrameSuffix = "}}";
+
+}  // namespace
+
 SharedLine frame_line(const std::string& job_id, std::string_view frame_json) {
-  std::string line = R"({"jsonrpc":"2.0","method":"job.frame","params":{"id":)";
-  line += encode(job_id);
-  line += R"(,"frame":)";
+  std::string line = frame_prefix(job_id);
   line += frame_json;
-  line += "}}";
+  line += kFrameSuffix;
   return shared_line(std::move(line));
+}
+
+std::string_view frame_of(const std::string& line, const std::string& job_id) {
+  const std::size_t prefix = frame_prefix(job_id).size();
+  // shared_line ends each line with its newline.
+  const std::size_t suffix = kFrameSuffix.size() + 1;
+  return std::string_view(line).substr(prefix, line.size() - prefix - suffix);
 }
 
 SharedLine state_line(const std::string& job_id, JobState state, const std::string& error) {

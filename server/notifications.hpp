@@ -12,6 +12,8 @@ namespace grainstorm::server {
 
 // job.frame {id, frame}; `frame_json` is spliced in as stored, never re-encoded.
 SharedLine frame_line(const std::string& job_id, std::string_view frame_json);
+// The frame of a frame_line of `job_id`, as spliced in: an SSE stream sends it bare.
+std::string_view frame_of(const std::string& line, const std::string& job_id);
 // job.state {id, state, error?}
 SharedLine state_line(const std::string& job_id, JobState state, const std::string& error);
 // job.state {id, state, paused}: the job waits for the store to take writes; the same state without

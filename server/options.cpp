@@ -134,6 +134,18 @@ void add_options(CLI::App& app, Options& o) {
                  "HOST:DATA); a daemon started under a name takes over the jobs it left running");
   app.add_flag("--no-listen", o.no_listen,
                "Open no port: a worker of a fleet that other daemons answer clients for");
+  app.add_option("--http-port", o.http_port,
+                 "Read-only HTTP port: JSON API, SSE, /metrics and the dashboard (off unless "
+                 "given; 0 picks a free one, printed on stdout)")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--http-max-connections", o.http.max_connections,
+                 "Open HTTP connections at most, event streams apart")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--http-max-streams", o.http.max_event_streams,
+                 "Server-Sent Event streams open at once at most")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "dispatcher.hpp"
+#include "http_limits.hpp"
 #include "job_manager.hpp"
 #include "session_limits.hpp"
 
@@ -15,6 +16,7 @@ namespace grainstorm::server {
 struct Options {
   std::string listen = "127.0.0.1";
   unsigned short port = 7878;
+  int http_port = -1;    // -1: no HTTP port; 0 picks a free one
   unsigned workers = 0;  // 0: one per hardware thread
   unsigned io_threads = 2;
   unsigned request_threads = 2;
@@ -23,6 +25,7 @@ struct Options {
   std::size_t max_connections = 256;
   std::size_t queue_capacity = 1000;
   SessionLimits session;
+  HttpLimits http;  // its timeouts and stream budget are the session's (main() copies them)
   DispatchLimits dispatch;
   JobLimits jobs;
   JobPolicy policy;

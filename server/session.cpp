@@ -17,9 +17,6 @@ namespace asio = boost::asio;
 namespace rpc = protocol::rpc;
 using nlohmann::json;
 
-// Frames read from the store per task of a replay, at most (and no more bytes than the budget
-// has room for); between tasks the outbox drains and other connections get the pool.
-constexpr std::int64_t kReplayChunk = 64;
 // Complete lines waiting for their turn; reading stops past this, so a client pipelining
 // requests holds at most this and one line in the daemon. Each line counts its bookkeeping too.
 constexpr std::size_t kInboxBytes = 64 * 1024;
@@ -50,17 +47,17 @@ class Session::Call final : public Connection {
     }
     watching_.insert(job_id);
     // Read here, so that a store that cannot be read fails this request (-32603).
-    starts_.push_back({job_id, from_seq, store_->frames(job_id, from_seq, kReplayChunk, room_)});
+    starts_.push_back({job_id, from_seq, WatchSet::stored(*store_, job_id, from_seq, room_)});
   }
 
-  std::vector<WatchStart> take_starts() { return std::move(starts_); }
+  std::vector<WatchSet::Start> take_starts() { return std::move(starts_); }
 
  private:
   const JobStore* store_;
   std::set<std::string> watching_;
   std::size_t max_watches_;
   std::size_t room_;
-  std::vector<WatchStart> starts_;
+  std::vector<WatchSet::Start> starts_;
 };
 
 Session::Session(Socket socket, Pools pools, const Dispatcher& dispatcher, JobManager& jobs,
@@ -75,6 +72,7 @@ Session::Session(Socket socket, Pools pools, const Dispatcher& dispatcher, JobMa
       queued_bytes_(std::move(queued_bytes)),
       on_close_(std::move(on_close)),
       framer_(limits.max_line_bytes),
+      watches_(jobs, *this, this),
       timer_(socket_.get_executor()) {}
 
 Session::~Session() {
@@ -141,24 +139,22 @@ void Session::pump() {
                     framer_.limit()));
   }
   if (closed_ || ending_ || busy_ || over_budget()) return;
-  const std::string* replay = next_replay();
-  if (!inbox_.empty() && (replay == nullptr || !replay_turn_)) {
+  const auto replay = watches_.next_replay();
+  if (!inbox_.empty() && (!replay || !replay_turn_)) {
     replay_turn_ = true;
     Request request = std::move(inbox_.front());
     inbox_.pop_front();
     inbox_bytes_ -= request.line.size() + kRequestOverhead;
     run_request(std::move(request));
-  } else if (replay != nullptr) {
+  } else if (replay) {
     replay_turn_ = false;
-    run_replay(*replay);
+    run_replay(replay->first, replay->second);
   }
 }
 
 void Session::run_request(Request request) {
   busy_ = true;
-  std::set<std::string> watching;
-  for (const auto& [job_id, watch] : watches_) watching.insert(job_id);
-  Call call(jobs_.store(), std::move(watching), limits_.max_watches,
+  Call call(jobs_.store(), watches_.jobs(), limits_.max_watches,
             limits_.stream_buffer_bytes - outbox_bytes_);
   // A long line (a scene of explicit grains) is parsed and run on the bulk lane, so that it holds
   // up only other long lines, and only one is held parsed at a time.
@@ -215,11 +211,11 @@ void Session::answered(std::optional<std::string> answer, Call& call) {
   });
 }
 
-void Session::on_answer(std::optional<std::string> answer, std::vector<WatchStart> starts) {
+void Session::on_answer(std::optional<std::string> answer, std::vector<WatchSet::Start> starts) {
   busy_ = false;
   if (closed_) return;
   if (answer) send(shared_line(std::move(*answer)));
-  for (WatchStart& start : starts) start_watch(std::move(start));
+  for (WatchSet::Start& start : starts) watches_.start(std::move(start), shared_from_this());
   last_activity_ = Clock::now();
   pump();
   read();
@@ -228,46 +224,21 @@ void Session::on_answer(std::optional<std::string> answer, std::vector<WatchStar
 
 // The job's state is read after the frames' subscription, so that an end published after this
 // read also arrives live; frames stored after it are read by the next task, or arrive live.
-void Session::run_replay(const std::string& job_id) {
+void Session::run_replay(std::string job_id, std::int64_t from_seq) {
   busy_ = true;
-  last_replayed_ = job_id;
-  ReplayRead task{job_id, watches_.at(job_id).next_seq, {}, {}, {}};
+  WatchSet::Replay task{std::move(job_id), from_seq, {}, {}, {}};
   const std::size_t room = limits_.stream_buffer_bytes - outbox_bytes_;
   asio::post(pool_, [self = shared_from_this(), task = std::move(task), room]() mutable {
-    try {
-      task.job = self->jobs_.store().status(task.job_id);
-      task.frames = self->jobs_.store().frames(task.job_id, task.from_seq, kReplayChunk, room);
-    } catch (const std::exception& e) {
-      task.error = e.what();
-    }
+    WatchSet::read(self->jobs_.store(), task, room);
     asio::post(self->socket_.get_executor(),
                [self, task = std::move(task)]() mutable { self->on_replay(std::move(task)); });
   });
 }
 
-void Session::on_replay(ReplayRead done) {
+void Session::on_replay(WatchSet::Replay done) {
   busy_ = false;
   if (closed_) return;
-  const auto it = watches_.find(done.job_id);
-  // A watch restarted or ended meanwhile has no use for this done.
-  if (it != watches_.end() && it->second.replaying && it->second.next_seq == done.from_seq) {
-    Watch& watch = it->second;
-    if (!done.error.empty()) {
-      fail_watch(done.job_id, done.from_seq, "the store could not be read: " + done.error);
-    } else if (!done.job) {
-      fail_watch(done.job_id, done.from_seq, "the job was deleted");
-    } else {
-      if (is_terminal(done.job->state) && !watch.terminal) {
-        watch.terminal = state_line(done.job_id, done.job->state, done.job->error);
-      }
-      admit_frames(done.job_id, watch, done.frames);
-      // Caught up: nothing left in the store, and no live frame went by that it did not hold.
-      if (done.frames.empty() && watch.live_seen < watch.next_seq) {
-        watch.replaying = false;
-        if (watch.terminal) end_watch(done.job_id);
-      }
-    }
-  }
+  watches_.replayed(done);
   pump();
   read();
   rearm();
@@ -327,9 +298,7 @@ void Session::on_write(const boost::system::error_code& ec, std::size_t n) {
 
 void Session::drained() {
   if (over_budget()) return;
-  for (auto& [job_id, watch] : watches_) {
-    if (!watch.replaying) flush_gap(job_id, watch);
-  }
+  watches_.drained();
   pump();
   read();
 }
@@ -337,7 +306,6 @@ void Session::drained() {
 void Session::shut() {
   if (closed_) return;
   closed_ = true;
-  for (const auto& [job_id, watch] : watches_) jobs_.hub().unsubscribe(job_id, this);
   watches_.clear();
   inbox_.clear();
   timer_.cancel();
@@ -356,111 +324,18 @@ void Session::end_with(const std::string& reason, std::chrono::seconds limit) {
   send(limit_line(reason, static_cast<std::size_t>(limit.count())));
 }
 
-// Called once the job.watch answer is queued. Watching a job again restarts its stream at
-// from_seq: that is how a client fills a gap.
-void Session::start_watch(WatchStart start) {
-  const auto [it, fresh] = watches_.try_emplace(start.job_id);
-  Watch& watch = it->second;
-  watch = Watch{start.from_seq, true, -1, std::nullopt, watch.terminal};
-  if (fresh) jobs_.hub().subscribe(start.job_id, shared_from_this());
-  // Read after the subscription: a pause before it is told here, any change after it comes live.
-  if (const SharedLine notice = jobs_.pause_notice(start.job_id)) send(notice);
-  admit_frames(start.job_id, watch, start.frames);
-}
-
-// Queues stored frames in order while they fit; those that do not are read again later.
-std::size_t Session::admit_frames(const std::string& job_id, Watch& watch,
-                                  const std::vector<StoredFrame>& frames) {
-  std::size_t admitted = 0;
-  for (const StoredFrame& frame : frames) {
-    if (frame.seq != watch.next_seq) break;
-    SharedLine line = frame_line(job_id, frame.json);
-    if (!fits(*line)) break;
-    send(std::move(line));
-    watch.next_seq = frame.seq + 1;
-    ++admitted;
-  }
-  return admitted;
-}
-
-// The replaying watch after the one replayed last, in job id order.
-const std::string* Session::next_replay() {
-  for (int pass = 0; pass < 2; ++pass) {
-    for (auto it = pass == 0 ? watches_.upper_bound(last_replayed_) : watches_.begin();
-         it != watches_.end(); ++it) {
-      if (it->second.replaying) return &it->first;
-    }
-  }
-  return nullptr;
-}
-
 void Session::on_frame(const std::string& job_id, std::int64_t seq, SharedLine line) {
   asio::post(socket_.get_executor(),
              [self = shared_from_this(), id = job_id, seq, line = std::move(line)] {
-               self->deliver_frame(id, seq, line);
+               if (!self->closed_) self->watches_.frame(id, seq, line);
              });
 }
 
 void Session::on_state(const std::string& job_id, JobState state, SharedLine line) {
   asio::post(socket_.get_executor(),
              [self = shared_from_this(), id = job_id, state, line = std::move(line)] {
-               self->deliver_state(id, state, line);
+               if (!self->closed_) self->watches_.state(id, state, line);
              });
-}
-
-void Session::deliver_frame(const std::string& job_id, std::int64_t seq, const SharedLine& line) {
-  const auto it = watches_.find(job_id);
-  if (closed_ || it == watches_.end()) return;
-  Watch& watch = it->second;
-  // While replaying, the store has this frame already (it is written before it is published).
-  if (watch.replaying) {
-    watch.live_seen = std::max(watch.live_seen, seq);
-    return;
-  }
-  if (seq < watch.next_seq) return;
-  if (fits(*line)) {
-    flush_gap(job_id, watch);
-    send(line);
-  } else if (!watch.gap_from) {
-    watch.gap_from = watch.next_seq;
-  }
-  watch.next_seq = seq + 1;
-}
-
-void Session::deliver_state(const std::string& job_id, JobState state, const SharedLine& line) {
-  const auto it = watches_.find(job_id);
-  if (closed_ || it == watches_.end()) return;
-  Watch& watch = it->second;
-  // Other states go out as they come, replaying or not, whatever the budget: they say what the
-  // job does now, in one small line, a few times in a job's life.
-  if (!is_terminal(state)) {
-    send(line);
-    return;
-  }
-  if (!watch.terminal) watch.terminal = line;
-  if (!watch.replaying) end_watch(job_id);
-}
-
-void Session::flush_gap(const std::string& job_id, Watch& watch) {
-  if (!watch.gap_from) return;
-  send(gap_line(job_id, *watch.gap_from, watch.next_seq - 1));
-  watch.gap_from.reset();
-}
-
-// The terminal state always goes out, over budget or not: it is one line per watch.
-void Session::end_watch(const std::string& job_id) {
-  const auto it = watches_.find(job_id);
-  flush_gap(job_id, it->second);
-  send(it->second.terminal);
-  watches_.erase(it);
-  jobs_.hub().unsubscribe(job_id, this);
-}
-
-void Session::fail_watch(const std::string& job_id, std::int64_t from_seq, const std::string& why) {
-  spdlog::error("watch of job {} from frame {} ended: {}", job_id, from_seq, why);
-  send(watch_error_line(job_id, from_seq, why));
-  watches_.erase(job_id);
-  jobs_.hub().unsubscribe(job_id, this);
 }
 
 bool Session::idle() const {

@@ -27,10 +27,13 @@
 #include "job_manager.hpp"
 #include "line_framer.hpp"
 #include "session_limits.hpp"
+#include "watch_set.hpp"
 
 namespace grainstorm::server {
 
-class Session final : public FrameSink, public std::enable_shared_from_this<Session> {
+class Session final : public FrameSink,
+                      private WatchSet::Outbox,
+                      public std::enable_shared_from_this<Session> {
  public:
   using Socket = boost::asio::ip::tcp::socket;
   using Clock = std::chrono::steady_clock;
@@ -59,26 +62,6 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
 
  private:
   class Call;
-  struct WatchStart {
-    std::string job_id;
-    std::int64_t from_seq = 0;
-    std::vector<StoredFrame> frames;  // the first ones, read by the job.watch request
-  };
-  struct ReplayRead {
-    std::string job_id;
-    std::int64_t from_seq = 0;
-    std::vector<StoredFrame> frames;
-    std::optional<JobRecord> job;  // read after the frames' subscription: its state is current
-    std::string error;             // the store could not be read
-  };
-  // One job.watch on this connection. Frames come from the store while `replaying`, then live.
-  struct Watch {
-    std::int64_t next_seq = 0;  // the next frame this client should get
-    bool replaying = true;
-    std::int64_t live_seen = -1;           // the last live seq that arrived while replaying
-    std::optional<std::int64_t> gap_from;  // first frame dropped since the last job.gap
-    SharedLine terminal;                   // the final job.state, once known
-  };
   struct Request {
     std::string line;
     bool oversize = false;
@@ -91,27 +74,18 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   void handle(const std::string& line, Call& call);
   void respond(const nlohmann::json& message, Call& call);
   void answered(std::optional<std::string> answer, Call& call);
-  void on_answer(std::optional<std::string> answer, std::vector<WatchStart> starts);
-  void run_replay(const std::string& job_id);
-  void on_replay(ReplayRead done);
+  void on_answer(std::optional<std::string> answer, std::vector<WatchSet::Start> starts);
+  void run_replay(std::string job_id, std::int64_t from_seq);
+  void on_replay(WatchSet::Replay done);
 
-  void send(SharedLine line);
-  bool fits(const std::string& line) const;
+  void send(SharedLine line) override;
+  void send_frame(std::int64_t, SharedLine line) override { send(std::move(line)); }
+  bool fits(const std::string& line) const override;
   void write_next();
   void on_write(const boost::system::error_code& ec, std::size_t n);
   void drained();
   void shut();
   void end_with(const std::string& reason, std::chrono::seconds limit);
-
-  void start_watch(WatchStart start);
-  std::size_t admit_frames(const std::string& job_id, Watch& watch,
-                           const std::vector<StoredFrame>& frames);
-  const std::string* next_replay();
-  void deliver_frame(const std::string& job_id, std::int64_t seq, const SharedLine& line);
-  void deliver_state(const std::string& job_id, JobState state, const SharedLine& line);
-  void flush_gap(const std::string& job_id, Watch& watch);
-  void end_watch(const std::string& job_id);
-  void fail_watch(const std::string& job_id, std::int64_t from_seq, const std::string& why);
 
   bool idle() const;
   bool over_budget() const { return outbox_bytes_ >= limits_.stream_buffer_bytes; }
@@ -133,16 +107,15 @@ class Session final : public FrameSink, public std::enable_shared_from_this<Sess
   std::deque<Request> inbox_;  // complete lines not yet handled
   std::size_t inbox_bytes_ = 0;
   bool reading_ = false;
-  bool busy_ = false;          // a task of this connection is on the pool
-  bool replay_turn_ = false;   // alternates the pool between requests and replays
-  std::string last_replayed_;  // replays take turns between the watches
+  bool busy_ = false;         // a task of this connection is on the pool
+  bool replay_turn_ = false;  // alternates the pool between requests and replays
   std::deque<SharedLine> outbox_;
   std::size_t outbox_bytes_ = 0;
   std::size_t written_ = 0;  // of the outbox's front line
   bool writing_ = false;
   bool ending_ = false;  // a farewell error is being written; then the connection closes
   bool closed_ = false;
-  std::map<std::string, Watch> watches_;
+  WatchSet watches_;
 
   boost::asio::steady_timer timer_;
   std::optional<Clock::time_point> armed_for_;

@@ -4,6 +4,7 @@ add_executable(server_unit_tests
   line_framer_test.cpp
   message_line_test.cpp
   dispatcher_test.cpp
+  http_routes_test.cpp
   job_queue_test.cpp
   job_store_test.cpp
   rpc_errors_test.cpp)
@@ -18,6 +19,7 @@ find_package(SQLite3 REQUIRED)  # the tests look into the store beside the daemo
 add_executable(server_daemon_tests
   daemon.cpp
   rpc_socket.cpp
+  http_client.cpp
   bystander.cpp
   store_probe.cpp
   ../cli/cli_process.cpp
@@ -30,7 +32,8 @@ add_executable(server_daemon_tests
   starvation_test.cpp
   checkpoint_test.cpp
   fleet_test.cpp
-  batch_test.cpp)
+  batch_test.cpp
+  http_test.cpp)
 target_include_directories(server_daemon_tests PRIVATE ../cli)
 target_compile_definitions(server_daemon_tests PRIVATE
   GRAINSTORMD="$<TARGET_FILE:grainstormd>" GRAINSTORM_CLI="$<TARGET_FILE:grainstorm>")

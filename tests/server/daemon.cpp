@@ -108,12 +108,17 @@ Daemon::Daemon(const std::filesystem::path& data, std::vector<std::string> args)
   if (rc != 0) throw std::runtime_error("cannot start " + argv_text[0]);
 
   const std::regex listening(R"(listening on .*:(\d+)|working, not listening)");
+  const std::regex http(R"(http on .*:(\d+))");
+  const bool wants_http = std::find(args.begin(), args.end(), "--http-port") != args.end();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline) {
     std::smatch m;
+    std::smatch h;
     const std::string text = slurp(out);
-    if (std::regex_search(text, m, listening)) {
+    if (std::regex_search(text, m, listening) &&
+        (!wants_http || std::regex_search(text, h, http))) {
       if (m[1].matched) port_ = static_cast<unsigned short>(std::stoi(m[1]));
+      if (wants_http) http_port_ = static_cast<unsigned short>(std::stoi(h[1]));
       return;
     }
     int status = 0;

@@ -44,6 +44,7 @@ class Daemon {
   Daemon& operator=(const Daemon&) = delete;
 
   unsigned short port() const { return port_; }
+  unsigned short http_port() const { return http_port_; }  // with --http-port in args
   pid_t pid() const { return pid_; }
 
   // SIGTERM, then the exit status (-1 if killed by a signal or not gone within `limit`).
@@ -56,6 +57,7 @@ class Daemon {
   std::filesystem::path dir_;
   pid_t pid_ = -1;
   unsigned short port_ = 0;
+  unsigned short http_port_ = 0;
 };
 
 }  // namespace grainstorm::server_test

@@ -11,6 +11,12 @@ namespace grainstorm::server_test {
 
 using namespace std::chrono_literals;
 
+// A TCP connection to 127.0.0.1:port (its receive buffer set first when given); throws on failure.
+int connect_loopback(unsigned short port, int receive_buffer_bytes = 0);
+void send_all(int fd, const std::string& bytes);
+// Appends what arrives before `deadline`; false on timeout, EOF or error.
+bool receive_more(int fd, std::string& buffer, std::chrono::steady_clock::time_point deadline);
+
 class RpcSocket {
  public:
   explicit RpcSocket(unsigned short port, int receive_buffer_bytes = 0);
