@@ -7,7 +7,8 @@ advanced in it (their stored progress, a frame every 2000 steps) over its length
 the mean polled window over the mean quiet one. On a shared machine that ratio moves by a few per
 cent from window to window whatever the poller does, so the windows also measure, from
 /proc/PID/task, the share of their cores the two worker threads got, which is what a poller can
-take from a CPU-bound simulation, and the CPU the daemon's other threads spent.
+take from a CPU-bound simulation, the time the workers' frame commits took (from /metrics) and the
+CPU the daemon's other threads spent.
 
 Usage: bench/http_poll.py [--daemon build/release/server/grainstormd] [--window 10] [--rounds 3]
 """
@@ -114,6 +115,19 @@ def worker_share(before, after, seconds):
     return sum(used[:2]) / hz / (2 * seconds), sum(used[2:]) / hz
 
 
+def frame_writes(http_port):
+    """(seconds, count) of the frame writes so far, from /metrics."""
+    connection = http.client.HTTPConnection("127.0.0.1", http_port)
+    connection.request("GET", "/metrics")
+    values = {}
+    for line in connection.getresponse().read().decode().splitlines():
+        for name in ("grainstorm_frame_write_seconds_sum", "grainstorm_frame_write_seconds_count"):
+            if line.startswith(name + " "):
+                values[name] = float(line.split()[1])
+    connection.close()
+    return values["grainstorm_frame_write_seconds_sum"], values["grainstorm_frame_write_seconds_count"]
+
+
 def steps(rpc, ids):
     return sum(rpc.call("job.status", {"id": i})["progress"]["step"] for i in ids)
 
@@ -145,16 +159,21 @@ def main():
             poller.start()
             rates = {False: [], True: []}
             shares = {False: [], True: []}
+            writes = {False: [0.0, 0.0], True: [0.0, 0.0]}
             others = {False: 0.0, True: 0.0}
             for polled in [False, True, True, False] * args.rounds:
                 if polled:
                     poller.on.set()
                 start_time, start_steps = time.perf_counter(), steps(rpc, ids)
                 start_ticks = thread_ticks(proc.pid)
+                start_writes = frame_writes(ports["http"])
                 time.sleep(args.window)
                 seconds = time.perf_counter() - start_time
                 rate = (steps(rpc, ids) - start_steps) / seconds
                 share, other = worker_share(start_ticks, thread_ticks(proc.pid), seconds)
+                end_writes = frame_writes(ports["http"])
+                for k in (0, 1):
+                    writes[polled][k] += end_writes[k] - start_writes[k]
                 poller.on.clear()
                 rates[polled].append(rate)
                 shares[polled].append(share)
@@ -182,6 +201,8 @@ def main():
           f"standard error of the paired ratios {100 * error:.2f} %)")
     print(f"workers' share of their cores: quiet {100 * share_quiet:.2f} %, polled "
           f"{100 * share_polled:.2f} % (polled / quiet {share_polled / share_quiet:.4f})")
+    print(f"frame commits: {1e6 * writes[False][0] / writes[False][1]:.1f} us each quiet, "
+          f"{1e6 * writes[True][0] / writes[True][1]:.1f} us polled")
     print(f"the daemon's other threads: {1000 * others[False] / len(shares[False]) / args.window:.2f} "
           f"ms CPU a second quiet, {1000 * others[True] / len(shares[True]) / args.window:.2f} "
           f"polled ({1000 * (others[True] - others[False]) / len(lat):.3f} ms a GET)")

@@ -65,8 +65,10 @@ class JobManager::Hooks final : public RunHooks {
   // cancelled or the daemon stops is dropped: the run stops at its next step anyway.
   void on_frame(std::int64_t seq, std::int64_t step, std::string frame_json) override {
     const auto store = [&] { manager_.store_.add_frame(id_, seq, step, frame_json); };
+    const auto began = std::chrono::steady_clock::now();
     if (!persist(store)) return;
-    manager_.metrics_.frame_stored();
+    manager_.metrics_.frame_stored(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
     manager_.hub_.publish_frame(id_, seq, frame_line(id_, frame_json));
     count_steps(step);
   }

@@ -12,6 +12,11 @@ std::vector<double> request_bounds() {
   return {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 5, 10};
 }
 
+// From 50 us (a WAL append) to a second (a store that makes the job wait).
+std::vector<double> write_bounds() {
+  return {0.00005, 0.0001, 0.00025, 0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.1, 1};
+}
+
 // From a tenth of a second (the tests' tiny scenes) to a day (a deep bed to its plateau).
 std::vector<double> job_bounds() {
   return {0.1, 0.5, 1, 5, 10, 30, 60, 300, 900, 3600, 14400, 86400};
@@ -62,7 +67,13 @@ void Histogram::write(std::string& out, std::string_view name, std::string_view 
   sample(out, std::string(name) + "_count", labels, static_cast<double>(count_));
 }
 
-Metrics::Metrics() : job_wall_(job_bounds()) {}
+Metrics::Metrics() : job_wall_(job_bounds()), frame_writes_(write_bounds()) {}
+
+void Metrics::frame_stored(double seconds) {
+  ++frames_stored_;
+  std::lock_guard lock(mutex_);
+  frame_writes_.observe(seconds);
+}
 
 void Metrics::set_workers(unsigned workers) {
   std::lock_guard lock(mutex_);
@@ -131,6 +142,10 @@ void Metrics::write(std::string& out) const {
   write_family(out, "grainstorm_worker_particle_steps_per_second", "gauge",
                "Each worker's rate over its running job's last frame interval (0 when idle)",
                rates);
+
+  header(out, "grainstorm_frame_write_seconds", "histogram",
+         "Time a worker waited for a frame to commit to the store");
+  frame_writes_.write(out, "grainstorm_frame_write_seconds", "");
 
   header(out, "grainstorm_job_wall_seconds", "histogram",
          "Wall time of the runs this daemon ended (from its start or resumption)");

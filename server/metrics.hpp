@@ -33,7 +33,8 @@ class Metrics {
   Metrics();
   void set_workers(unsigned workers);
 
-  void frame_stored() { ++frames_stored_; }
+  // A frame committed to the store in `seconds` (by the worker, which waits for it).
+  void frame_stored(double seconds);
   void frame_streamed() { ++frames_streamed_; }
   void frame_dropped() { ++frames_dropped_; }
   void gap() { ++gaps_; }
@@ -60,6 +61,7 @@ class Metrics {
   mutable std::mutex mutex_;  // what follows
   std::vector<double> worker_rates_;
   Histogram job_wall_;
+  Histogram frame_writes_;
   std::map<std::pair<std::string, std::string>, std::pair<std::uint64_t, Histogram>> requests_;
   std::map<int, std::uint64_t> http_responses_;
 };

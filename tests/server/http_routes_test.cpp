@@ -89,13 +89,15 @@ TEST(Metrics, CountersAndRatesAreWrittenWithTheirFamilies) {
   metrics.set_workers(2);
   metrics.particle_steps(1, 3000, 0.5);
   metrics.particle_steps(1, 1000, 0.5);
-  metrics.frame_stored();
+  metrics.frame_stored(0.0003);
   metrics.request("rpc", "job.status", 0.002);
   std::string out;
   metrics.write(out);
   for (const char* line :
        {"# TYPE grainstorm_particle_steps_total counter\n",
         "grainstorm_particle_steps_total 4000\n", "grainstorm_frames_stored_total 1\n",
+        "grainstorm_frame_write_seconds_bucket{le=\"0.00025\"} 0\n",
+        "grainstorm_frame_write_seconds_bucket{le=\"0.0005\"} 1\n",
         "grainstorm_worker_particle_steps_per_second{worker=\"0\"} 0\n",
         "grainstorm_worker_particle_steps_per_second{worker=\"1\"} 2000\n",
         "grainstorm_requests_total{port=\"rpc\",method=\"job.status\"} 1\n",
