@@ -273,9 +273,9 @@ JobRecord JobManager::result(std::string_view id) const {
   return job;
 }
 
-JobRecord JobManager::cancel(std::string_view id) {
+JobManager::Cancellation JobManager::cancel(std::string_view id) {
   const JobRecord job = get(id);
-  if (is_terminal(job.state)) return job;
+  if (is_terminal(job.state)) return {job, false};
   if (fleet_) return cancel_in_fleet(job);
   // Out of the queue before the store says cancelled, so that no worker starts it meanwhile; back
   // in its place if the store cannot say so, so that it still runs.
@@ -296,11 +296,11 @@ JobRecord JobManager::cancel(std::string_view id) {
     std::lock_guard lock(running_mutex_);
     if (const auto it = running_.find(id); it != running_.end()) it->second->cancel = true;
   }
-  return get(id);
+  return {get(id), true};
 }
 
 // The store cancels a queued job, or asks the daemon running it to stop (its tender hears it).
-JobRecord JobManager::cancel_in_fleet(const JobRecord& job) {
+JobManager::Cancellation JobManager::cancel_in_fleet(const JobRecord& job) {
   PostgresStore::CancelOutcome outcome{};
   try {
     outcome = fleet_->store().cancel(job.id, unix_now(), policy_.keep_finished);
@@ -314,7 +314,7 @@ JobRecord JobManager::cancel_in_fleet(const JobRecord& job) {
     std::lock_guard lock(running_mutex_);
     if (const auto it = running_.find(job.id); it != running_.end()) it->second->cancel = true;
   }
-  return get(job.id);
+  return {get(job.id), outcome != PostgresStore::CancelOutcome::finished};
 }
 
 void JobManager::remove(std::string_view id) {

@@ -75,9 +75,13 @@ class JobManager {
   JobRecord get_with_texts(std::string_view id) const;
   // The job with its texts once it ended; throws unknown job, not finished.
   JobRecord result(std::string_view id) const;
+  struct Cancellation {
+    JobRecord job;           // after the cancel
+    bool requested = false;  // false: the job had ended before it
+  };
   // Queued: removed and cancelled at once (or, if the store cannot record it, left queued and an
   // error); running: stops at its next step boundary.
-  JobRecord cancel(std::string_view id);
+  Cancellation cancel(std::string_view id);
   // Deletes a finished job and its frames; throws JobError: unknown job, not finished, store
   // unwritable.
   void remove(std::string_view id);
@@ -124,7 +128,7 @@ class JobManager {
   void run(const QueuedJob& job, Running& running);
   void run_started(const std::string& id, const std::optional<JobCheckpoint>& from,
                    Running& running);
-  JobRecord cancel_in_fleet(const JobRecord& job);
+  Cancellation cancel_in_fleet(const JobRecord& job);
   void check_room() const;
   void finish(const std::string& id, JobState state, const std::string& error,
               const std::string& summary, const std::optional<JobCheckpoint>& last = std::nullopt);

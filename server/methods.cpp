@@ -148,9 +148,9 @@ json list(const MethodContext& ctx, const json& params) {
 
 json cancel(const MethodContext& ctx, const json& params) {
   authorize(ctx, params, "job.cancel");
-  const JobRecord job = ctx.jobs.cancel(Params(params, {"id"}).string("id"));
-  json out = job_json(ctx, job);
-  out["cancel_requested"] = !is_terminal(job.state);
+  const auto cancellation = ctx.jobs.cancel(Params(params, {"id"}).string("id"));
+  json out = job_json(ctx, cancellation.job);
+  out["cancel_requested"] = cancellation.requested;
   return out;
 }
 

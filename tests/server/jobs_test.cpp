@@ -97,7 +97,7 @@ TEST_F(DaemonTest, CancelQueuedAndRunningJobsAndTheWorkerTakesTheNextJob) {
 
   const json cancelled = client->result("job.cancel", {{"id", queued}});
   EXPECT_EQ(cancelled.at("state"), "cancelled");
-  EXPECT_EQ(cancelled.at("cancel_requested"), false);
+  EXPECT_EQ(cancelled.at("cancel_requested"), true) << "this call cancelled it";
 
   auto watcher = connect();
   watcher->result("job.watch", {{"id", running}, {"from_seq", 1000000}});
@@ -106,6 +106,8 @@ TEST_F(DaemonTest, CancelQueuedAndRunningJobsAndTheWorkerTakesTheNextJob) {
       client->result("job.submit", {{"scene", tiny_scene(3, 500, 100)}}).at("id");
   wait_for_state(*client, next, "succeeded");
   EXPECT_EQ(client->result("job.status", {{"id", running}}).at("state"), "cancelled");
+  EXPECT_EQ(client->result("job.cancel", {{"id", running}}).at("cancel_requested"), false)
+      << "it had ended";
   const auto state = watcher->next_notification();
   ASSERT_TRUE(state);
   EXPECT_EQ(state->at("params").at("state"), "cancelled");
