@@ -33,11 +33,11 @@ class FramePrinter {
     bar_.clear();
     if (json_) {
       std::cout << result.dump() << '\n';
-    } else if (result.contains("summary")) {
-      print_summary(std::cout, protocol::summary_from_json(result.at("summary")));
+      if (result.contains("error"))
+        std::cerr << "job failed: " << result.at("error").get<std::string>() << '\n';
+    } else {
+      print_result(std::cout, result);
     }
-    if (result.contains("error"))
-      std::cerr << "job failed: " << result.at("error").get<std::string>() << '\n';
     std::cout << std::flush;
   }
 
@@ -48,9 +48,29 @@ class FramePrinter {
 
 }  // namespace
 
+void print_result(std::ostream& out, const json& result) {
+  if (result.contains("summary")) {
+    print_summary(out, protocol::summary_from_json(result.at("summary")));
+  }
+  out << std::flush;
+  const std::string id = result.at("id");
+  const std::string state = result.at("state");
+  if (state == "failed") {
+    std::cerr << "job " << id << " failed: " << result.value("error", "") << '\n';
+  } else if (state == "cancelled" && !result.contains("summary")) {
+    std::cerr << "job " << id << " was cancelled before it ran\n";
+  } else if (state == "cancelled") {
+    std::cerr << "job " << id << " cancelled at step "
+              << result.at("summary").at("steps").get<std::int64_t>() << '\n';
+  }
+}
+
 std::string follow_job(RpcClient& client, const std::string& id, std::int64_t from_seq,
                        bool as_json) {
   const json status = client.call("job.status", {{"id", id}});
+  if (!as_json && status.at("state") == "queued") {
+    std::cerr << "job " << id << " is queued: waiting for a worker\n";
+  }
   FramePrinter printer(as_json, status.at("progress").at("steps").get<std::int64_t>());
   std::int64_t next = from_seq;        // the next frame to print
   std::map<std::int64_t, json> ahead;  // frames that came before a missing one

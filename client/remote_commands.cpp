@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -68,16 +69,28 @@ void report_server_error(const rpc::Error& e) {
 
 namespace {
 
+// A Unix time as local date and time; "-" for none (a job not started yet).
+std::string clock_time(const json& unix_seconds) {
+  if (!unix_seconds.is_number()) return "-";
+  const auto t = static_cast<std::time_t>(unix_seconds.get<double>());
+  std::tm local{};
+  localtime_r(&t, &local);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S", &local);
+  return text;
+}
+
 // One line a job; an attempt that went on from a checkpoint says from which step.
 void print_job(const json& job) {
   const json& p = job.at("progress");
   const json& from = job.value("resumed_from_step", json(nullptr));
   const std::string resumed =
       from.is_number_integer() ? " (from step " + std::to_string(from.get<long long>()) + ")" : "";
-  std::printf("%-20s %-10s %5.1f%%  step %lld/%lld  attempts %d%s  %s\n",
+  std::printf("%-20s %-10s %5.1f%%  step %lld/%lld  attempts %d%s  submitted %s  started %s  %s\n",
               job.at("id").get<std::string>().c_str(), job.at("state").get<std::string>().c_str(),
               100.0 * p.at("fraction").get<double>(), p.at("step").get<long long>(),
               p.at("steps").get<long long>(), job.at("attempts").get<int>(), resumed.c_str(),
+              clock_time(job.at("submitted_at")).c_str(), clock_time(job.at("started_at")).c_str(),
               job.at("name").get<std::string>().c_str());
 }
 
@@ -139,17 +152,36 @@ void list(const RemoteOptions& o) {
   RpcClient client(server_address(o.server));
   json params = json::object();
   if (!o.state.empty()) params["state"] = o.state;
+  bool any = false;
   for (;;) {
     const json page = client.call("job.list", params);
     for (const json& job : page.at("jobs")) print(o, job);
-    if (page.value("next", json()).is_null()) return;
+    any = any || !page.at("jobs").empty();
+    if (page.value("next", json()).is_null()) break;
     params["before"] = page.at("next");
+  }
+  if (!any && !o.json) {
+    std::cout << (o.state.empty() ? "no jobs" : "no " + o.state + " jobs") << '\n';
   }
 }
 
+// What the cancel did: cancelled at once, asked a running job to stop, or nothing (it had ended).
 void cancel(const RemoteOptions& o) {
   const json params = with_token({{"id", o.id}}, o);
-  print(o, RpcClient(server_address(o.server)).call("job.cancel", params));
+  const json job = RpcClient(server_address(o.server)).call("job.cancel", params);
+  if (o.json) {
+    std::cout << job.dump() << '\n';
+    return;
+  }
+  const std::string id = job.at("id");
+  const std::string state = job.at("state");
+  if (!job.at("cancel_requested").get<bool>()) {
+    std::cout << id << " had already ended: " << state << '\n';
+  } else if (state == "cancelled") {
+    std::cout << id << ": cancelled\n";
+  } else {
+    std::cout << id << ": " << state << ", cancel requested: it stops at its next step\n";
+  }
 }
 
 void remove(const RemoteOptions& o) {
@@ -162,8 +194,8 @@ void result(const RemoteOptions& o) {
   const json r = RpcClient(server_address(o.server)).call("job.result", {{"id", o.id}});
   if (o.json) {
     std::cout << r.dump() << '\n';
-  } else if (r.contains("summary")) {
-    std::cout << r.at("summary").dump(2) << '\n';
+  } else {
+    print_result(std::cout, r);
   }
   if (const int code = outcome(r.at("state"))) exit_with(code);
 }

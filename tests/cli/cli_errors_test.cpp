@@ -106,5 +106,26 @@ TEST(CliValidate, PrintsTheCompletedSceneWithDerivedValues) {
   EXPECT_EQ(nlohmann::json::parse(compact.out), j);
 }
 
+TEST(CliCommandLine, VersionIsPrinted) {
+  const Scratch scratch;
+  const Outcome o = run(scratch, {"--version"});
+  EXPECT_EQ(o.exit_code, 0);
+  EXPECT_EQ(o.out.rfind("grainstorm ", 0), 0u) << o.out;
+}
+
+TEST(CliCommandLine, AMisspeltCommandNamesTheNearestOne) {
+  const Scratch scratch;
+  const Outcome typo = run(scratch, {"lsit"});
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_EQ(typo.err,
+            "error: no command 'lsit'; did you mean 'list'? (grainstorm --help lists the "
+            "commands)\n");
+  EXPECT_NE(run(scratch, {"sumbit", "x.json"}).err.find("did you mean 'submit'?"),
+            std::string::npos);
+  const Outcome far = run(scratch, {"frobnicate"});
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+}
+
 }  // namespace
 }  // namespace grainstorm::cli_test

@@ -1,5 +1,7 @@
 // The CLI's remote commands against a real daemon: output, and exit status = job outcome.
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 
 #include "cli_process.hpp"
 #include "daemon_fixture.hpp"
@@ -89,6 +91,76 @@ TEST_F(ClientCommandsTest, ExtendWithServerExtendsASucceededJob) {
   const auto local = cli_test::run(scratch, {"extend", "c-ext", "--steps", "5"});
   EXPECT_EQ(local.exit_code, 2);
   EXPECT_NE(local.err.find("a job id needs --server"), std::string::npos) << local.err;
+}
+
+// What a newcomer reads: an empty list says so, a cancel says what it did, a result reads like
+// `run`'s end, and a watch says when the job waits or was cancelled.
+TEST_F(ClientCommandsTest, HumanOutputSaysWhatHappened) {
+  start({"--workers", "1"});
+  const auto empty = grainstorm({"list"});
+  EXPECT_EQ(empty.exit_code, 0);
+  EXPECT_EQ(empty.out, "no jobs\n");
+  EXPECT_EQ(grainstorm({"list", "--state", "running"}).out, "no running jobs\n");
+
+  const auto long_file = scratch.write("long.json", long_scene().dump());
+  ASSERT_EQ(grainstorm({"submit", long_file.string(), "--id", "h-run"}).exit_code, 0);
+  auto rpc = connect();
+  wait_for_state(*rpc, "h-run", "running");
+  const auto tiny_file = scratch.write("tiny.json", tiny_scene(6, 400, 100).dump());
+  ASSERT_EQ(grainstorm({"submit", tiny_file.string(), "--id", "h-queued"}).exit_code, 0);
+  const auto listed = grainstorm({"list"});
+  EXPECT_NE(listed.out.find("submitted 20"), std::string::npos) << listed.out;
+  EXPECT_NE(listed.out.find("started -"), std::string::npos) << "h-queued has not started";
+
+  const auto queued_cancel = grainstorm({"cancel", "h-queued"});
+  EXPECT_EQ(queued_cancel.out, "h-queued: cancelled\n");
+  const auto never_ran = grainstorm({"result", "h-queued"});
+  EXPECT_EQ(never_ran.exit_code, 1);
+  EXPECT_NE(never_ran.err.find("h-queued was cancelled before it ran"), std::string::npos)
+      << never_ran.err;
+  const auto json_cancel = json::parse(grainstorm({"cancel", "h-queued", "--json"}).out);
+  EXPECT_EQ(json_cancel.at("cancel_requested"), false) << "it had ended";
+  EXPECT_EQ(grainstorm({"cancel", "h-queued"}).out, "h-queued had already ended: cancelled\n");
+
+  const auto running_cancel = grainstorm({"cancel", "h-run"});
+  EXPECT_NE(running_cancel.out.find("h-run: "), std::string::npos);
+  EXPECT_NE(running_cancel.out.find("cancel"), std::string::npos) << running_cancel.out;
+  wait_for_state(*rpc, "h-run", "cancelled");
+  const auto watched = grainstorm({"watch", "h-run"});
+  EXPECT_EQ(watched.exit_code, 1);
+  EXPECT_NE(watched.err.find("job h-run cancelled at step"), std::string::npos) << watched.err;
+
+  const auto done = scratch.write("done.json", tiny_scene(7, 400, 100).dump());
+  ASSERT_EQ(grainstorm({"submit", done.string(), "--id", "h-done", "--watch"}).exit_code, 0);
+  const auto readable = grainstorm({"result", "h-done"});
+  EXPECT_EQ(readable.exit_code, 0);
+  EXPECT_EQ(readable.out.find('{'), std::string::npos) << "a summary for people, not JSON";
+  EXPECT_NE(readable.out.find("steps"), std::string::npos) << readable.out;
+}
+
+// `watch` of a queued job says it waits before its first frame.
+TEST_F(ClientCommandsTest, WatchingAQueuedJobSaysItIsQueued) {
+  start({"--workers", "1"});
+  const auto long_file = scratch.write("long.json", long_scene().dump());
+  ASSERT_EQ(grainstorm({"submit", long_file.string(), "--id", "q-run"}).exit_code, 0);
+  auto rpc = connect();
+  wait_for_state(*rpc, "q-run", "running");
+  const auto tiny_file = scratch.write("tiny.json", tiny_scene(8, 400, 100).dump());
+  ASSERT_EQ(grainstorm({"submit", tiny_file.string(), "--id", "q-wait"}).exit_code, 0);
+  const cli_test::Scratch watch_dir;  // its own stdout and stderr files
+  const pid_t watcher = cli_test::start(
+      watch_dir, {"watch", "q-wait", "--server", "127.0.0.1:" + std::to_string(daemon->port())});
+  // Its job.watch follows its job.status: once the daemon has the watch, the status said queued.
+  while (rpc->result("server.info").at("watchers") == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  rpc->result("job.cancel", {{"id", "q-run"}});
+  EXPECT_EQ(cli_test::wait_exit_code(watcher), 0);
+  EXPECT_NE(watch_dir.read("stderr").find("job q-wait is queued: waiting for a worker"),
+            std::string::npos)
+      << watch_dir.read("stderr");
+  const auto ran = grainstorm({"watch", "q-wait"});
+  EXPECT_EQ(ran.err.find("is queued"), std::string::npos) << "it ran: no longer queued";
 }
 
 TEST(ClientCommands, ANonListeningServerIsAClearError) {
