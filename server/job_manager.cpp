@@ -41,36 +41,30 @@ JobError store_unwritable(const StoreUnwritable& e, const std::string& what) {
                                                         "; try again later");
 }
 
-// A stored scene's grains, which the run's particle-steps count.
-std::int64_t grain_count(const std::string& scene) {
-  return protocol::parse_scene(json::parse(scene)).grains.count;
-}
-
 }  // namespace
 
 // Stores and fans out the frames of one run; frames are encoded once for all watchers.
 class JobManager::Hooks final : public RunHooks {
  public:
-  Hooks(JobManager& manager, std::string id, Running& running, std::int64_t grains,
-        std::int64_t from_step)
+  Hooks(JobManager& manager, std::string id, Running& running, std::int64_t from_step)
       : manager_(manager),
         id_(std::move(id)),
         running_(running),
         interval_(protocol::CheckpointInterval::parse(manager.policy_.checkpoint_every)),
-        grains_(grains),
         last_step_(from_step),
         last_time_(std::chrono::steady_clock::now()) {}
 
   // A frame is streamed only once it is stored. One that cannot be stored before the job is
   // cancelled or the daemon stops is dropped: the run stops at its next step anyway.
-  void on_frame(std::int64_t seq, std::int64_t step, std::string frame_json) override {
+  void on_frame(std::int64_t seq, std::int64_t step, std::int64_t grains,
+                std::string frame_json) override {
     const auto store = [&] { manager_.store_.add_frame(id_, seq, step, frame_json); };
     const auto began = std::chrono::steady_clock::now();
     if (!persist(store)) return;
     manager_.metrics_.frame_stored(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
     manager_.hub_.publish_frame(id_, seq, frame_line(id_, frame_json));
-    count_steps(step);
+    count_steps(step, grains);
   }
   bool should_stop() override { return running_.cancel || running_.lost || manager_.stopping_; }
 
@@ -94,10 +88,10 @@ class JobManager::Hooks final : public RunHooks {
   }
 
   // The particle-steps since the last frame, and their rate, for /metrics.
-  void count_steps(std::int64_t step) {
+  void count_steps(std::int64_t step, std::int64_t grains) {
     const auto now = std::chrono::steady_clock::now();
     const double seconds = std::chrono::duration<double>(now - last_time_).count();
-    manager_.metrics_.particle_steps(running_.worker, (step - last_step_) * grains_, seconds);
+    manager_.metrics_.particle_steps(running_.worker, (step - last_step_) * grains, seconds);
     last_step_ = step;
     last_time_ = now;
   }
@@ -106,7 +100,6 @@ class JobManager::Hooks final : public RunHooks {
   std::string id_;
   Running& running_;
   protocol::CheckpointInterval interval_;
-  std::int64_t grains_;
   std::int64_t last_step_;
   std::chrono::steady_clock::time_point last_time_;
 };
@@ -452,7 +445,7 @@ void JobManager::run_started(const std::string& id, const std::optional<JobCheck
   spdlog::info("job {} running (attempt {}{})", job.id, job.attempts,
                from ? ", from step " + std::to_string(from->step) : std::string());
   const auto started = std::chrono::steady_clock::now();
-  Hooks hooks(*this, job.id, running, grain_count(job.scene), from ? from->step : 0);
+  Hooks hooks(*this, job.id, running, from ? from->step : 0);
   const RunOutcome outcome = job.batch.empty() ? run_scene(job.scene, hooks, from)
                                                : run_sweep_scene(job.scene, hooks, job.batch_index);
   if (running.lost) return;

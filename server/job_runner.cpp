@@ -20,7 +20,7 @@ class HookObserver final : public Observer {
       : hooks_(hooks), frames_(frames), probe_(probe) {}
   void on_frame(const Frame& frame) override {
     if (probe_ != nullptr) probe_->on_frame(frame);
-    hooks_.on_frame(frame.seq, frame.step, protocol::to_json(frame).dump());
+    hooks_.on_frame(frame.seq, frame.step, frame.grains, protocol::to_json(frame).dump());
     frames_ = frame.seq + 1;
   }
   void at_step(const Simulation& sim) override {

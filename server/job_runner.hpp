@@ -14,7 +14,9 @@ namespace grainstorm::server {
 class RunHooks {
  public:
   virtual ~RunHooks() = default;
-  virtual void on_frame(std::int64_t seq, std::int64_t step, std::string frame_json) = 0;
+  // `grains`: the grains in the box at the frame, which the steps since the last one moved.
+  virtual void on_frame(std::int64_t seq, std::int64_t step, std::int64_t grains,
+                        std::string frame_json) = 0;
   // Polled at every step boundary (the core's Observer::should_stop).
   virtual bool should_stop() = 0;
   // Polled at every step boundary: whether to take a checkpoint there.
