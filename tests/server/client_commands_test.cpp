@@ -18,6 +18,16 @@ class ClientCommandsTest : public DaemonTest {
     args.insert(args.end(), {"--server", "127.0.0.1:" + std::to_string(daemon->port())});
     return cli_test::run(scratch, args);
   }
+  // Through the CLI, on a one-worker daemon: `running`, a long job, takes the worker (waited for
+  // over `rpc`), then `queued`, a tiny one, waits behind it.
+  void submit_running_and_queued(RpcSocket& rpc, const std::string& running,
+                                 const std::string& queued, std::uint64_t seed) {
+    const auto long_file = scratch.write("long.json", long_scene().dump());
+    ASSERT_EQ(grainstorm({"submit", long_file.string(), "--id", running}).exit_code, 0);
+    wait_for_state(rpc, running, "running");
+    const auto tiny_file = scratch.write("tiny.json", tiny_scene(seed, 400, 100).dump());
+    ASSERT_EQ(grainstorm({"submit", tiny_file.string(), "--id", queued}).exit_code, 0);
+  }
   cli_test::Scratch scratch;
 };
 
@@ -102,12 +112,9 @@ TEST_F(ClientCommandsTest, HumanOutputSaysWhatHappened) {
   EXPECT_EQ(empty.out, "no jobs\n");
   EXPECT_EQ(grainstorm({"list", "--state", "running"}).out, "no running jobs\n");
 
-  const auto long_file = scratch.write("long.json", long_scene().dump());
-  ASSERT_EQ(grainstorm({"submit", long_file.string(), "--id", "h-run"}).exit_code, 0);
   auto rpc = connect();
-  wait_for_state(*rpc, "h-run", "running");
-  const auto tiny_file = scratch.write("tiny.json", tiny_scene(6, 400, 100).dump());
-  ASSERT_EQ(grainstorm({"submit", tiny_file.string(), "--id", "h-queued"}).exit_code, 0);
+  submit_running_and_queued(*rpc, "h-run", "h-queued", 6);
+  if (HasFatalFailure()) return;
   const auto listed = grainstorm({"list"});
   EXPECT_NE(listed.out.find("submitted 20"), std::string::npos) << listed.out;
   EXPECT_NE(listed.out.find("started -"), std::string::npos) << "h-queued has not started";
@@ -141,12 +148,9 @@ TEST_F(ClientCommandsTest, HumanOutputSaysWhatHappened) {
 // `watch` of a queued job says it waits before its first frame.
 TEST_F(ClientCommandsTest, WatchingAQueuedJobSaysItIsQueued) {
   start({"--workers", "1"});
-  const auto long_file = scratch.write("long.json", long_scene().dump());
-  ASSERT_EQ(grainstorm({"submit", long_file.string(), "--id", "q-run"}).exit_code, 0);
   auto rpc = connect();
-  wait_for_state(*rpc, "q-run", "running");
-  const auto tiny_file = scratch.write("tiny.json", tiny_scene(8, 400, 100).dump());
-  ASSERT_EQ(grainstorm({"submit", tiny_file.string(), "--id", "q-wait"}).exit_code, 0);
+  submit_running_and_queued(*rpc, "q-run", "q-wait", 8);
+  if (HasFatalFailure()) return;
   const cli_test::Scratch watch_dir;  // its own stdout and stderr files
   const pid_t watcher = cli_test::start(
       watch_dir, {"watch", "q-wait", "--server", "127.0.0.1:" + std::to_string(daemon->port())});
