@@ -69,7 +69,15 @@ HttpSession::HttpSession(asio::ip::tcp::socket socket, Port port, std::function<
     : stream_(std::move(socket)), port_(std::move(port)), on_close_(std::move(on_close)) {}
 
 HttpSession::~HttpSession() {
-  if (on_close_) on_close_();
+  release_slot();
+}
+
+// The slot frees before the socket closes, so a client that sees the close can connect again
+// (a timeout of the stream closes the socket first; the slot frees when its read ends).
+void HttpSession::release_slot() {
+  if (!on_close_) return;
+  on_close_();
+  on_close_ = nullptr;
 }
 
 void HttpSession::start() {
@@ -252,6 +260,7 @@ void HttpSession::on_write(const boost::system::error_code& ec, bool keep_alive)
 void HttpSession::shut() {
   if (closed_) return;
   closed_ = true;
+  release_slot();
   boost::system::error_code ignored;
   stream_.socket().shutdown(asio::ip::tcp::socket::shutdown_both, ignored);
   stream_.close();

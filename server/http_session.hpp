@@ -51,6 +51,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void handle();
   void start_events(EventsRequest request);
   void reply(HttpReply reply, bool close);
+  void release_slot();
   void on_write(const boost::system::error_code& ec, bool keep_alive);
   void shut();
 

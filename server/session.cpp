@@ -77,7 +77,14 @@ Session::Session(Socket socket, Pools pools, const Dispatcher& dispatcher, JobMa
 
 Session::~Session() {
   *queued_bytes_ -= outbox_bytes_;
-  if (on_close_) on_close_();
+  release_slot();
+}
+
+// The slot frees before the socket closes, so a client that sees the close can connect again.
+void Session::release_slot() {
+  if (!on_close_) return;
+  on_close_();
+  on_close_ = nullptr;
 }
 
 void Session::start() {
@@ -309,6 +316,7 @@ void Session::shut() {
   watches_.clear();
   inbox_.clear();
   timer_.cancel();
+  release_slot();
   // The outbox stays: a write in flight still reads its front line until its handler runs.
   boost::system::error_code ignored;
   socket_.shutdown(Socket::shutdown_both, ignored);

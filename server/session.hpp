@@ -85,6 +85,7 @@ class Session final : public FrameSink,
   void on_write(const boost::system::error_code& ec, std::size_t n);
   void drained();
   void shut();
+  void release_slot();
   void end_with(const std::string& reason, std::chrono::seconds limit);
 
   bool idle() const;

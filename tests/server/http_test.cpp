@@ -294,6 +294,17 @@ TEST_F(HttpTest, IdleConnectionsCloseAndTheLimitsOnConnectionsAndStreamsHold) {
   start_http({"--request-timeout", "1", "--http-max-connections", "2", "--http-max-streams", "1"});
   HttpClient idle(http());
   EXPECT_TRUE(idle.closed_by_peer()) << "an idle connection is closed after --request-timeout";
+  // The timeout closes the socket before the session lets go of its slot: wait for that. A
+  // connection the server closes frees its slot first, so the probe's own is free once it ends.
+  for (;;) {
+    HttpClient probe(http());
+    const HttpResponse metrics = probe.get("/metrics", {{"Connection", "close"}});
+    EXPECT_TRUE(probe.closed_by_peer());
+    if (metrics.body.find("grainstorm_connections{port=\"http\"} 1\n") != std::string::npos) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 
   HttpClient one(http());
   HttpClient two(http());

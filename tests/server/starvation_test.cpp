@@ -43,19 +43,6 @@ void queue_jobs(RpcSocket& client, int count) {
 
 // A connection the daemon accepts and serves, once one of its slots is free again (a refused
 // one gets its refusal as its first line).
-std::unique_ptr<RpcSocket> served(unsigned short port) {
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (std::chrono::steady_clock::now() < deadline) {
-    auto socket = std::make_unique<RpcSocket>(port);
-    socket->send_line(request(1, "server.info", json::object()));
-    const auto first = socket->next();
-    if (first && first->contains("result")) return socket;
-    std::this_thread::sleep_for(10ms);  // polls for the slot, not a synchronization
-  }
-  ADD_FAILURE() << "no connection slot came free";
-  return nullptr;
-}
-
 TEST_F(DaemonTest, TwoClientsPipeliningHeavyReadsStarveNoOneAndAreHeldToTheirBudgets) {
   constexpr std::size_t kBuffer = 256 * 1024;
   start({"--workers", "1", "--stream-buffer-bytes", std::to_string(kBuffer)});
@@ -128,8 +115,12 @@ TEST_F(DaemonTest, SlowSendersAreCutOffAtTheRequestTimeoutAndTheirSlotsFreed) {
   }
   cut = true;
   trickle.join();
+  // Each slot frees before its socket closes, so the three seen closed are free now.
   std::vector<std::unique_ptr<RpcSocket>> fresh;
-  for (int i = 0; i < 3; ++i) fresh.push_back(served(daemon->port()));
+  for (int i = 0; i < 3; ++i) {
+    fresh.push_back(connect());
+    EXPECT_TRUE(fresh.back()->result("server.info").contains("limits"));
+  }
   EXPECT_TRUE(client->result("server.info").contains("limits"));
 }
 
