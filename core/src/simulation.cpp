@@ -1,6 +1,8 @@
 #include "grainstorm/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -228,11 +230,33 @@ std::int64_t Simulation::neighbor_builds() const {
 
 Snapshot Simulation::snapshot() const {
   const GrainState& g = impl_->world.grains;
+  std::vector<int> contacts(static_cast<std::size_t>(g.active), 0);
+  impl_->world.neighbors.for_each_pair(
+      g, [&](std::int64_t i, std::int64_t j, double dx, double dy, double dz, double) {
+        const double reach = g.radius[i] + g.radius[j];
+        if (j < g.active && dx * dx + dy * dy + dz * dz < reach * reach) {
+          ++contacts[static_cast<std::size_t>(i)];
+          ++contacts[static_cast<std::size_t>(j)];
+        }
+      });
+  std::vector<std::int64_t> order(static_cast<std::size_t>(g.active));
+  std::iota(order.begin(), order.end(), std::int64_t{0});
+  std::sort(order.begin(), order.end(),
+            [&](std::int64_t a, std::int64_t b) { return g.id[a] < g.id[b]; });
+  // Between two steps the closing half kick may be put off (step_once): add it, as settle() would.
+  const double half_dt = impl_->kick_pending ? 0.5 * impl_->world.dt : 0.0;
+  const auto whole_velocity = [&](std::int64_t i) -> std::array<double, 3> {
+    if (half_dt == 0.0) return {g.vx[i], g.vy[i], g.vz[i]};
+    const double k = half_dt * g.inv_mass[i];
+    return {g.vx[i] + k * g.fx[i], g.vy[i] + k * g.fy[i], g.vz[i] + k * g.fz[i]};
+  };
   Snapshot snap;
-  for (std::int64_t i = 0; i < g.active; ++i) {
+  for (const std::int64_t i : order) {
+    snap.id.push_back(g.id[i]);
     snap.pos.push_back({g.x[i], g.y[i], g.z[i]});
-    snap.vel.push_back({g.vx[i], g.vy[i], g.vz[i]});
+    snap.vel.push_back(whole_velocity(i));
     snap.diameter.push_back(2.0 * g.radius[i]);
+    snap.contacts.push_back(contacts[static_cast<std::size_t>(i)]);
     if (g.charged()) {
       snap.top.push_back(static_cast<double>(g.top[i]) / static_cast<double>(kChargeScale));
       snap.bottom.push_back(static_cast<double>(g.bottom[i]) / static_cast<double>(kChargeScale));

@@ -37,13 +37,17 @@ class Observer {
   virtual bool should_stop() { return false; }
 };
 
-// A copy of the grain state, for tests and snapshots (not for the hot path).
+// A copy of the grains in the box, for tests, snapshots and trajectories (not for the hot path),
+// in the order of their stable ids (index in grains.initial or lattice order), so that grain k of
+// one snapshot is grain k of the next while no grain waits outside the box.
 struct Snapshot {
+  std::vector<std::uint32_t> id;
   std::vector<std::array<double, 3>> pos;
   std::vector<std::array<double, 3>> vel;
   std::vector<double> diameter;
   std::vector<double> top;     // empty without charging
   std::vector<double> bottom;  // empty without charging
+  std::vector<int> contacts;   // grains each one overlaps (walls not counted)
 };
 
 // Exact charge bookkeeping (charges are fixed point, kChargeScale units per q0), so conservation
