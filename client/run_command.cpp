@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "file_io.hpp"
+#include "grainstorm/analysis/trajectory.hpp"
 #include "grainstorm/protocol/checkpoint_interval.hpp"
 #include "grainstorm/protocol/frame_json.hpp"
 #include "grainstorm/simulation.hpp"
@@ -39,8 +40,13 @@ struct RunOptions {
 class RunObserver : public Observer {
  public:
   RunObserver(const RunOptions& opts, const Scene& scene, RunFiles* files,
-              std::optional<CheckpointInterval> interval)
-      : json_(opts.json), files_(files), interval_(std::move(interval)), bar_(scene.run.steps) {}
+              std::optional<CheckpointInterval> interval,
+              std::unique_ptr<analysis::TrajectoryRecorder> trajectory)
+      : json_(opts.json),
+        files_(files),
+        interval_(std::move(interval)),
+        trajectory_(std::move(trajectory)),
+        bar_(scene.run.steps) {}
 
   void on_frame(const Frame& frame) override {
     bar_.clear();
@@ -50,23 +56,33 @@ class RunObserver : public Observer {
     bar_.draw(frame.step);
   }
 
+  // The trajectory's frames reach the disk before a checkpoint that counts them.
   void at_step(const Simulation& sim) override {
-    if (interval_ && interval_->due(sim.step())) files_->write_checkpoint(sim.checkpoint());
+    if (trajectory_) trajectory_->record(sim);
+    if (interval_ && interval_->due(sim.step())) checkpoint(sim);
   }
 
   bool should_stop() override { return interrupt_.raised(); }
 
-  // At the end, stopped or not: the checkpoint that `resume` or `extend` goes on from.
-  void finish(const Simulation& sim) {
+  // At the end, stopped or not: the checkpoint that `resume` or `extend` goes on from; a run that
+  // ended (not stopped) adds its last step to the trajectory.
+  void finish(const Simulation& sim, bool stopped) {
     bar_.clear();
-    if (interval_) files_->write_checkpoint(sim.checkpoint());
+    if (trajectory_ && !stopped) trajectory_->record(sim, true);
+    if (interval_) checkpoint(sim);
   }
   void abandon() { bar_.clear(); }
 
  private:
+  void checkpoint(const Simulation& sim) {
+    if (trajectory_) trajectory_->sync();
+    files_->write_checkpoint(sim.checkpoint());
+  }
+
   bool json_;
   RunFiles* files_;
   std::optional<CheckpointInterval> interval_;
+  std::unique_ptr<analysis::TrajectoryRecorder> trajectory_;
   ProgressBar bar_;
   InterruptGuard interrupt_;
 };
@@ -112,10 +128,26 @@ CheckpointInterval parse_interval(const std::string& text) {
   }
 }
 
-// Runs `simulation` to its end, writing frames, checkpoints and the summary.
+// output.trajectory's recorder, writing to the run directory; `through_step`: the step a run
+// goes on from (its trajectory keeps the frames up to there).
+std::unique_ptr<analysis::TrajectoryRecorder> trajectory_recorder(
+    const Scene& scene, const std::string& dir, std::optional<std::int64_t> through_step) {
+  if (!scene.output.trajectory) return nullptr;
+  const auto format = scene.output.trajectory->format;
+  const auto path = std::filesystem::path(dir) / analysis::trajectory_file_name(format);
+  try {
+    return std::make_unique<analysis::TrajectoryRecorder>(
+        scene, analysis::open_trajectory(format, path, through_step));
+  } catch (const std::exception& e) {
+    refuse(e.what());
+  }
+}
+
+// Runs `simulation` to its end, writing frames, checkpoints, the trajectory and the summary.
 void execute(const RunOptions& opts, Simulation& simulation, const Scene& scene, RunFiles* files,
-             std::optional<CheckpointInterval> interval) {
-  RunObserver observer(opts, scene, files, std::move(interval));
+             std::optional<CheckpointInterval> interval, std::optional<std::int64_t> from_step) {
+  RunObserver observer(opts, scene, files, std::move(interval),
+                       trajectory_recorder(scene, opts.out_dir, from_step));
   Summary summary;
   try {
     summary = simulation.run(observer);
@@ -125,7 +157,7 @@ void execute(const RunOptions& opts, Simulation& simulation, const Scene& scene,
     std::cerr << "error: " << e.what() << '\n';
     exit_with(kExitFailure);
   }
-  observer.finish(simulation);
+  observer.finish(simulation, summary.stopped);
   if (files) files->write_summary(summary, scene);
   report(opts, summary, scene);
   if (summary.stopped) exit_with(kExitInterrupted);
@@ -138,11 +170,13 @@ void run(const RunOptions& opts) {
     if (opts.out_dir.empty()) refuse("--checkpoint-every needs --out DIR to write them to");
     interval = parse_interval(opts.checkpoint_every);
   }
+  if (scene.output.trajectory && opts.out_dir.empty())
+    refuse("output.trajectory needs --out DIR to write the trajectory to");
   std::optional<RunFiles> files;
   if (!opts.out_dir.empty()) files.emplace(RunFiles::create(opts.out_dir, scene));
   if (interval) record_interval(opts.out_dir, *interval);
   Simulation simulation(scene);
-  execute(opts, simulation, scene, files ? &*files : nullptr, std::move(interval));
+  execute(opts, simulation, scene, files ? &*files : nullptr, std::move(interval), std::nullopt);
 }
 
 // The run directory's scene, checkpoint and summary (if it finished), checked.
@@ -196,7 +230,7 @@ void go_on(const RunOptions& opts, const RunDirectory& d, const Scene& scene) {
   if (!opts.checkpoint_every.empty()) record_interval(opts.out_dir, *interval);
   std::cerr << "grainstorm: " << opts.out_dir << ": going on from step " << d.info.step << " of "
             << scene.run.steps << '\n';
-  execute(opts, *simulation, scene, &*files, std::move(interval));
+  execute(opts, *simulation, scene, &*files, std::move(interval), d.info.step);
 }
 
 bool finished(const RunDirectory& d) {
@@ -243,7 +277,8 @@ void add_run_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", opts->out_dir,
-                  "Write DIR/scene.json, DIR/frames.jsonl and DIR/summary.json");
+                  "Write DIR/scene.json, DIR/frames.jsonl, DIR/summary.json and, with "
+                  "output.trajectory, DIR/trajectory.gsd or .lammpstrj");
   cmd->add_option("--checkpoint-every", opts->checkpoint_every,
                   "Write DIR/checkpoint.bin every N steps, or every T seconds with 'Ts'");
   cmd->add_flag("--json", opts->json,

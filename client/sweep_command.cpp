@@ -121,8 +121,8 @@ std::string run_stem(const an::RunSpec& spec) {
 void write_snapshot(const fs::path& dir, const an::RunSpec& spec, const an::RunResult& r) {
   const an::SnapshotInfo info{spec.scene.name, r.time, spec.scene.box,
                               spec.scene.output.profile_height};
-  std::ofstream vtk = open_out(dir / (run_stem(spec) + ".vtk"));
-  an::write_vtk(vtk, *r.final_state, info);
+  std::ofstream vtk = open_out(dir / (run_stem(spec) + ".vtp"));
+  an::write_vtp(vtk, *r.final_state, info);
   std::ofstream xyz = open_out(dir / (run_stem(spec) + ".xyz"));
   an::write_extxyz(xyz, *r.final_state, info);
 }
@@ -310,7 +310,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("-j,--jobs", o->jobs, "Parallel runs (default: hardware threads)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--snapshots", o->snapshots,
-                "Write each run's final grains to snapshots/*.vtk and *.xyz");
+                "Write each run's final grains to snapshots/*.vtp and *.xyz");
   cmd->add_flag("--series", o->series, "Write each run's frame series to series/*.csv");
   cmd->add_option("--server", o->server,
                   "Run it on grainstormd HOST:PORT as a batch (batch.submit); the same files");

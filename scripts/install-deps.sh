@@ -5,11 +5,13 @@ set -euo pipefail
 # clang and libclang-rt-dev (libFuzzer, the sanitizers' runtimes for clang) build the fuzzers;
 # postgresql is the server the fleet tests start in a temporary directory; chromium opens the
 # dashboard in the browser test and promtool (prometheus) checks /metrics; the Python client's
-# tests run with pytest and pandas, in a venv for its pip install.
+# tests run with pytest and pandas, in a venv for its pip install; python3-gsd, python3-vtk9,
+# python3-ase and python3-paraview (pvbatch) read the trajectories and snapshots back.
 packages=(cmake ninja-build g++ libboost-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev
           libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libsqlite3-dev libpq-dev pkgconf
           clang libclang-rt-dev postgresql chromium prometheus
-          python3-pytest python3-pandas python3-venv)
+          python3-pytest python3-pandas python3-venv
+          python3-gsd python3-vtk9 python3-ase python3-paraview)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

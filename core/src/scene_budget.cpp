@@ -68,6 +68,17 @@ void check_output_budget(const Scene& s, std::vector<SceneProblem>& out) {
                                         "4) + 2)); at most " +
                                         count(kMaxAveragedSamples)});
   }
+  if (s.output.trajectory) {
+    const double frames = std::floor(static_cast<double>(s.run.steps) /
+                                     static_cast<double>(s.output.trajectory->every)) +
+                          1.0;
+    const double records = frames * static_cast<double>(s.grains.count);
+    if (records > kMaxTrajectoryRecords) {
+      out.push_back({"/output/trajectory/every", "the trajectory would hold " + count(records) +
+                                                     " grain records (frames x grains); at most " +
+                                                     count(kMaxTrajectoryRecords)});
+    }
+  }
 }
 
 }  // namespace grainstorm

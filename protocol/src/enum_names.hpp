@@ -23,6 +23,8 @@ inline constexpr NameTable<ChargeRule> kChargeRuleNames{
     {{"share", ChargeRule::share}, {"erase", ChargeRule::erase}}};
 inline constexpr NameTable<Reentry> kReentryNames{
     {{"immediate", Reentry::immediate}, {"wait", Reentry::wait}}};
+inline constexpr NameTable<TrajectoryFormat> kTrajectoryFormatNames{
+    {{"gsd", TrajectoryFormat::gsd}, {"lammps", TrajectoryFormat::lammps}}};
 inline constexpr NameTable<PlateauMetric, 4> kPlateauMetricNames{
     {{"mean_abs_charge", PlateauMetric::mean_abs_charge},
      {"levitated", PlateauMetric::levitated},

@@ -240,9 +240,18 @@ std::int64_t steps_for_time(const Value& time, const Scene& scene) {
   return std::max<std::int64_t>(1, static_cast<std::int64_t>(steps));
 }
 
+Trajectory parse_trajectory(const Value& v) {
+  const ObjectReader o = v.object({"every", "format"});
+  Trajectory t;
+  read(o, "every", [&](const Value& x) { t.every = at_least(x, 1); });
+  read(o, "format", [&](const Value& x) { t.format = from_name(x, kTrajectoryFormatNames); });
+  return t;
+}
+
 Output parse_output(const Value& v) {
-  const ObjectReader o = v.object({"every", "levitation_window", "histogram_bins",
-                                   "histogram_range", "profile_slice", "profile_height"});
+  const ObjectReader o =
+      v.object({"every", "levitation_window", "histogram_bins", "histogram_range", "profile_slice",
+                "profile_height", "trajectory"});
   Output out;
   read(o, "every", [&](const Value& x) { out.every = at_least(x, 1); });
   read(o, "levitation_window", [&](const Value& x) { out.levitation_window = interval(x); });
@@ -254,6 +263,7 @@ Output parse_output(const Value& v) {
   read(o, "histogram_range", [&](const Value& x) { out.histogram_range = interval(x); });
   read(o, "profile_slice", [&](const Value& x) { out.profile_slice = positive(x); });
   read(o, "profile_height", [&](const Value& x) { out.profile_height = positive(x); });
+  read(o, "trajectory", [&](const Value& x) { out.trajectory = parse_trajectory(x); });
   return out;
 }
 

@@ -96,6 +96,10 @@ json output_json(const Output& out) {
          {"profile_slice", out.profile_slice},
          {"profile_height", out.profile_height}};
   if (out.histogram_range) j["histogram_range"] = *out.histogram_range;
+  if (out.trajectory) {
+    j["trajectory"] = {{"every", out.trajectory->every},
+                       {"format", to_name(out.trajectory->format, kTrajectoryFormatNames)}};
+  }
   return j;
 }
 

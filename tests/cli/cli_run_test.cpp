@@ -63,6 +63,27 @@ TEST(CliRun, OutWritesFramesAndSummary) {
   EXPECT_EQ(summary["last"], json::parse(frames.back()));
 }
 
+// output.trajectory needs a run directory; there, the dump holds step 0, every multiple of
+// trajectory.every and the last step (read_back.py checks the values: tests/analysis).
+TEST(CliRun, ATrajectoryIsWrittenToTheRunDirectory) {
+  Scratch scratch;
+  json scene = json::parse(kTinyScene);
+  scene["output"]["trajectory"] = {{"every", 80}, {"format", "lammps"}};
+  const auto file = scratch.write("scene.json", scene.dump());
+  const Outcome refused = run(scratch, {"run", file.string()});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("output.trajectory needs --out DIR"), std::string::npos)
+      << refused.err;
+  const Outcome o = run(scratch, {"run", file.string(), "--out", (scratch.dir() / "res").string()});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  std::vector<std::string> steps;
+  const auto dump = lines(scratch.read("res/trajectory.lammpstrj"));
+  for (std::size_t i = 0; i + 1 < dump.size(); ++i) {
+    if (dump[i] == "ITEM: TIMESTEP") steps.push_back(dump[i + 1]);
+  }
+  EXPECT_EQ(steps, (std::vector<std::string>{"0", "80", "160", "200"}));
+}
+
 // Polls until the run has produced a frame, so the signal lands mid-run.
 bool wait_for_frames(const Scratch& scratch) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);

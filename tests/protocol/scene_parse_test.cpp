@@ -136,6 +136,17 @@ TEST(SceneParse, OutOfRangeValuesAreRejected) {
   expect_rejected(with("/run/warmup_steps", -1), "/run/warmup_steps", "must be >= 0");
   expect_rejected(with("/seed", -1), "/seed", "must be >= 0");
   expect_rejected(with("/version", 2), "/version", "unsupported version (must be 1)");
+  expect_rejected(with("/output/trajectory", {{"format", "xyz"}}), "/output/trajectory/format",
+                  "must be \"gsd\" or \"lammps\"");
+  expect_rejected(with("/output/trajectory", {{"every", 0}}), "/output/trajectory/every",
+                  "must be >= 1");
+  // Every step of a 1e6-step run of 20 grains: 2e7 grain records, over the 2^24 bound.
+  json huge = with("/output/trajectory", {{"every", 1}});
+  huge["run"] = {{"steps", 1000000}};
+  huge["grains"] = {{"count", 20}};
+  expect_rejected(huge, "/output/trajectory/every",
+                  "the trajectory would hold 20000020 grain records (frames x grains); at most "
+                  "16777216");
 }
 
 TEST(SceneParse, EnumsAcceptOnlyTheirSpellings) {

@@ -44,7 +44,9 @@ TEST(SceneWrite, GeneratedScenesRoundTripWithTheirCount) {
   s.run.dt = 1e-3 / 7.0;
   s.run.until_plateau = Plateau{PlateauMetric::kinetic_energy, 0.01, 0.3, 50, 0.6};
   s.output.histogram_range = std::array<double, 2>{-3.0, 3.0};
+  s.output.trajectory = Trajectory{250, TrajectoryFormat::lammps};
   expect_round_trip(s);
+  EXPECT_EQ(to_json(s)["output"]["trajectory"], json({{"every", 250}, {"format", "lammps"}}));
   EXPECT_EQ(to_json(s)["run"]["until"]["plateau"]["metric"], "kinetic_energy");
   EXPECT_EQ(to_json(s)["effects"]["levitation_removal"], json({{"reentry", "wait"}}));
   EXPECT_EQ(parse_scene(to_json(s)).contact.restitution, 0.1 + 0.2);  // bit-exact doubles

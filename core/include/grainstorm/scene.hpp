@@ -108,6 +108,15 @@ struct Run {
   std::optional<Plateau> until_plateau;
 };
 
+// output.trajectory: every grain's state, every `every` steps, to a file beside the run's data.
+// gsd: HOOMD-blue's binary format (OVITO, python3-gsd); lammps: the LAMMPS text dump (OVITO,
+// ParaView).
+enum class TrajectoryFormat { gsd, lammps };
+struct Trajectory {
+  std::int64_t every = 1000;
+  TrajectoryFormat format = TrajectoryFormat::gsd;
+};
+
 struct Output {
   std::int64_t every = 1000;
   std::array<double, 2> levitation_window{15.0, 21.0};
@@ -115,6 +124,7 @@ struct Output {
   std::optional<std::array<double, 2>> histogram_range;  // none: symmetric, from the data
   double profile_slice = 1.0;
   double profile_height = 30.0;
+  std::optional<Trajectory> trajectory;  // none: no trajectory is written
 };
 
 struct Scene {
@@ -158,6 +168,9 @@ inline constexpr double kMaxProfileSlices = 100000;
 // Frames after warm-up x (2 x (profile slices + 4) + 2): the values and steps the run averages and
 // a plateau watch keep (1 GiB at 8 bytes each).
 inline constexpr double kMaxAveragedSamples = 1 << 27;
+// Trajectory frames x grains: the grain records a trajectory holds (about 1 GiB of GSD, 3 GiB of
+// LAMMPS dump at the bound).
+inline constexpr double kMaxTrajectoryRecords = 1 << 24;
 
 // Slices of the solids-fraction profile, ceil(profile_height / profile_slice); a double, so that
 // any scene's count compares with kMaxProfileSlices.

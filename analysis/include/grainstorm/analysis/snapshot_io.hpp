@@ -1,6 +1,6 @@
-// Grain snapshots in formats ParaView and OVITO open: legacy VTK (POLYDATA points) and extended
-// XYZ. Both carry positions, velocities, diameters and, when charge is tracked, net/top/bottom
-// charges.
+// Grain snapshots in formats ParaView, OVITO and ASE open with their default readers: VTK XML
+// PolyData (.vtp) and extended XYZ. Both carry ids, positions, velocities, diameters, contact
+// counts and, when charge is tracked, net/top/bottom charges.
 #pragma once
 
 #include <iosfwd>
@@ -18,12 +18,14 @@ struct SnapshotInfo {
   double height = 30.0;  // z extent of the cell written for extended XYZ
 };
 
-// ASCII legacy VTK, version 3.0: one vertex per grain, point data diameter[, charge, top, bottom]
-// and velocity.
-void write_vtk(std::ostream& out, const Snapshot& snapshot, const SnapshotInfo& info);
+// VTK XML PolyData, ASCII: one vertex per grain; point data id, diameter, contacts, velocity[,
+// charge, top, bottom] (vtkXMLPolyDataReader loads every array by default); field data
+// TimeValue, which ParaView takes as the time of the file.
+void write_vtp(std::ostream& out, const Snapshot& snapshot, const SnapshotInfo& info);
 
 // Extended XYZ: count, a comment line with Lattice, Properties, pbc and Time, one line per grain
-// with species "G", pos, velo, diameter, radius (OVITO's size) and charge columns.
+// with species "X" (the dummy element, so that ASE reads it), pos, velo, diameter, radius
+// (OVITO's size), id, contacts and charge columns.
 void write_extxyz(std::ostream& out, const Snapshot& snapshot, const SnapshotInfo& info);
 
 }  // namespace grainstorm::analysis
