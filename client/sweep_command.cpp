@@ -40,6 +40,7 @@ struct SweepOptions {
   int jobs = 0;
   bool snapshots = false;
   bool series = false;
+  bool force = false;
   std::string server;  // empty: run here
   std::string token_file;
 };
@@ -93,7 +94,18 @@ an::SweepGrid make_grid(const SweepOptions& o) {
   return g;
 }
 
+// A sweep's files replace another sweep's only when asked to.
+void check_out_dir(const SweepOptions& o) {
+  std::error_code ec;
+  if (!fs::exists(o.out_dir, ec) || o.force) return;
+  if (fs::is_directory(o.out_dir, ec) && fs::is_empty(o.out_dir, ec)) return;
+  std::cerr << "error: --out " << o.out_dir
+            << " exists and is not empty; --force writes the sweep's files over it\n";
+  exit_with(kExitUsage);
+}
+
 an::SweepPlan plan_or_exit(const SweepOptions& o) {
+  check_out_dir(o);
   const Scene base = load_scene(o.scene_file);
   try {
     return an::expand(protocol::to_json(base), make_grid(o));
@@ -288,7 +300,9 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("scene", o->scene_file, "Base scene JSON file")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", o->out_dir, "Output directory")->required();
+  cmd->add_option("--out", o->out_dir, "Output directory (new or empty, unless --force)")
+      ->required();
+  cmd->add_flag("--force", o->force, "Write over the files of an --out directory that exists");
   cmd->add_option("--layers", o->layers, "Bed depths: list or first:last:step, e.g. 1:20:1");
   cmd->add_option("--qstar", o->qstar, "Levitation charges Q* (effects.field.levitation_charge)");
   cmd->add_option("--rule", o->rules, "Neutralization rules: share,erase");

@@ -1,5 +1,6 @@
 #include "grainstorm/analysis/sweep_grid.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -105,6 +106,22 @@ SweepPlan expand(const nlohmann::json& base, const SweepGrid& grid) {
   return plan;
 }
 
+namespace {
+
+// One number of a list, whole: "2abc", "", "inf" are refused with the token.
+double list_number(const std::string& field, const std::string& item) {
+  double value = 0.0;
+  const char* end = field.data() + field.size();
+  const auto [stop, ec] = std::from_chars(field.data(), end, value);
+  if (ec != std::errc() || stop != end || !std::isfinite(value)) {
+    throw std::invalid_argument("not a number: \"" + field + "\"" +
+                                (field == item ? std::string() : " in " + item));
+  }
+  return value;
+}
+
+}  // namespace
+
 std::vector<double> parse_number_list(const std::string& text) {
   std::vector<double> out;
   std::stringstream items(text);
@@ -113,19 +130,21 @@ std::vector<double> parse_number_list(const std::string& text) {
     std::vector<double> parts;
     std::stringstream fields(item);
     std::string field;
-    while (std::getline(fields, field, ':')) {
-      std::size_t used = 0;
-      parts.push_back(std::stod(field, &used));
-      if (used != field.size()) throw std::invalid_argument("not a number: " + field);
-    }
+    while (std::getline(fields, field, ':')) parts.push_back(list_number(field, item));
+    if (item.empty() || item.back() == ':') parts.push_back(list_number("", item));
     if (parts.size() == 1) {
       out.push_back(parts[0]);
-    } else if (parts.size() == 3 && parts[2] > 0 && parts[1] >= parts[0]) {
+    } else if (parts.size() != 3) {
+      throw std::invalid_argument("expected a number or first:last:step, got " + item);
+    } else if (parts[2] <= 0) {
+      throw std::invalid_argument("the step of " + item + " must be > 0");
+    } else if (parts[1] < parts[0]) {
+      throw std::invalid_argument("a backwards range: " + item +
+                                  " ends before it starts (first:last:step)");
+    } else {
       // Counting steps, not accumulating them, so 0.1 steps land on their decimal values.
       const auto n = static_cast<long>(std::floor((parts[1] - parts[0]) / parts[2] + 1e-9));
       for (long i = 0; i <= n; ++i) out.push_back(parts[0] + static_cast<double>(i) * parts[2]);
-    } else {
-      throw std::invalid_argument("expected a number or first:last:step, got " + item);
     }
   }
   if (out.empty()) throw std::invalid_argument("empty list");
