@@ -131,6 +131,11 @@ void JobManager::recover() {
 
 Scene JobManager::validate(const json& scene) const {
   Scene parsed = parse_scene_param(scene);
+  if (parsed.output.trajectory) {
+    throw JobError::in_scene(JobError::Kind::invalid_scene, "/output/trajectory",
+                             "a job of the daemon writes no trajectory: run the scene with "
+                             "`grainstorm run SCENE --out DIR`");
+  }
   check_limit(parsed.grains.count, limits_.max_grains, "/grains/count", "grains");
   check_limit(parsed.run.steps, limits_.max_steps, "/run/steps", "steps");
   check_limit(parsed.run.threads, limits_.max_threads, "/run/threads", "threads");
