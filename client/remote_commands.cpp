@@ -6,12 +6,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "file_io.hpp"
+#include "grainstorm/protocol/base64.hpp"
 #include "grainstorm/protocol/json_text.hpp"
 #include "grainstorm/protocol/rpc.hpp"
 #include "job_stream.hpp"
@@ -35,6 +38,7 @@ struct RemoteOptions {
   std::string job_id;  // submit --id
   std::int64_t from_seq = 0;
   std::string state;
+  std::string out_file;  // trajectory --out
 };
 
 json with_token(json params, const RemoteOptions& o) {
@@ -200,6 +204,36 @@ void result(const RemoteOptions& o) {
   if (const int code = outcome(r.at("state"))) exit_with(code);
 }
 
+// Fetches the job's trajectory file page by page (job.trajectory) into --out, or into the file's
+// own name: into a ".part" file first, renamed into place once whole.
+void trajectory(const RemoteOptions& o) {
+  RpcClient client(server_address(o.server));
+  json page = client.call("job.trajectory", {{"id", o.id}, {"offset", 0}});
+  const std::string file = page.at("file").get<std::string>();
+  const std::filesystem::path target = o.out_file.empty() ? o.id + "-" + file : o.out_file;
+  const std::filesystem::path part = target.string() + ".part";
+  std::ofstream out(part, std::ios::binary | std::ios::trunc);
+  std::uint64_t written = 0;
+  for (;;) {
+    const auto data = protocol::base64_decode(page.at("data").get<std::string>());
+    if (!data) throw std::runtime_error("job.trajectory answered data that is not base64");
+    out.write(data->data(), static_cast<std::streamsize>(data->size()));
+    written += data->size();
+    // An empty page: the end, or a file cut back meanwhile (a job that went on from a checkpoint).
+    if (data->empty() || written >= page.at("size").get<std::uint64_t>()) break;
+    page = client.call("job.trajectory", {{"id", o.id}, {"offset", written}});
+  }
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + part.string());
+  std::filesystem::rename(part, target);
+  if (o.json) {
+    std::cout << json{{"id", o.id}, {"file", target.string()}, {"bytes", written}}.dump() << '\n';
+  } else {
+    std::cout << o.id << ": " << written << " bytes of " << file << " written to "
+              << target.string() << '\n';
+  }
+}
+
 // A subcommand with the options every remote command shares; `run` does its work.
 CLI::App* add(CLI::App& app, const std::string& name, const std::string& help,
               const std::shared_ptr<RemoteOptions>& o, void (*run)(const RemoteOptions&)) {
@@ -269,6 +303,10 @@ void add_remote_commands(CLI::App& app) {
   add(app, "result", "Print a finished job's summary; exit 0 only if it succeeded", o, result)
       ->add_option("id", o->id, "Job id")
       ->required();
+  CLI::App* t = add(app, "trajectory", "Fetch the trajectory file a job writes (output.trajectory)",
+                    o, trajectory);
+  t->add_option("id", o->id, "Job id")->required();
+  t->add_option("--out", o->out_file, "File to write (default: ID-trajectory.gsd or .lammpstrj)");
 }
 
 }  // namespace grainstorm::client

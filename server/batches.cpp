@@ -86,7 +86,13 @@ json submit_batch(JobManager& jobs, const json& scene, const json& grid, int pri
                             std::to_string(kMaxBatchRuns) + " a batch"},
              {"limit", kMaxBatchRuns}});
   }
-  const json base = protocol::to_json(jobs.validate(scene));
+  const Scene checked = jobs.validate(scene);
+  if (checked.output.trajectory) {
+    throw JobError::in_scene(JobError::Kind::invalid_scene, "/output/trajectory",
+                             "a batch's runs write no trajectory: run one scene with output."
+                             "trajectory as a job, or with `grainstorm run`");
+  }
+  const json base = protocol::to_json(checked);
   an::SweepPlan plan;
   try {
     plan = an::expand(base, parsed);

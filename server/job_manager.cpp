@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <random>
 #include <utility>
 
+#include "grainstorm/analysis/trajectory.hpp"
 #include "grainstorm/protocol/checkpoint_interval.hpp"
 #include "grainstorm/protocol/frame_json.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
@@ -131,10 +133,10 @@ void JobManager::recover() {
 
 Scene JobManager::validate(const json& scene) const {
   Scene parsed = parse_scene_param(scene);
-  if (parsed.output.trajectory) {
+  if (parsed.output.trajectory && policy_.trajectories.empty()) {
     throw JobError::in_scene(JobError::Kind::invalid_scene, "/output/trajectory",
-                             "a job of the daemon writes no trajectory: run the scene with "
-                             "`grainstorm run SCENE --out DIR`");
+                             "a fleet's jobs move between daemons, so they write no trajectory: "
+                             "run the scene with `grainstorm run SCENE --out DIR`");
   }
   check_limit(parsed.grains.count, limits_.max_grains, "/grains/count", "grains");
   check_limit(parsed.run.steps, limits_.max_steps, "/run/steps", "steps");
@@ -326,7 +328,57 @@ void JobManager::remove(std::string_view id) {
   } catch (const StoreUnwritable& e) {
     throw store_unwritable(e, "the job was not deleted");
   }
+  remove_trajectory(job.id);
   spdlog::info("job {} deleted", job.id);
+}
+
+// A directory per job, "job-ID": an id such as ".." names no other directory.
+std::filesystem::path JobManager::trajectory_dir(std::string_view id) const {
+  if (policy_.trajectories.empty()) return {};
+  return policy_.trajectories / ("job-" + std::string(id));
+}
+
+void JobManager::remove_trajectory(std::string_view id) const {
+  std::error_code ec;
+  if (!policy_.trajectories.empty()) std::filesystem::remove_all(trajectory_dir(id), ec);
+  if (ec) spdlog::warn("job {}: cannot remove its trajectory: {}", id, ec.message());
+}
+
+// After the retention deleted jobs: the trajectories of jobs the store no longer holds go too.
+void JobManager::prune_trajectories() const {
+  std::error_code ec;
+  if (policy_.trajectories.empty() || !std::filesystem::is_directory(policy_.trajectories, ec)) {
+    return;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(policy_.trajectories, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("job-") && !store_.status(name.substr(4)))
+      remove_trajectory(name.substr(4));
+  }
+}
+
+std::optional<JobManager::TrajectoryChunk> JobManager::trajectory(std::string_view id,
+                                                                  std::uint64_t offset,
+                                                                  std::size_t limit) const {
+  get(id);
+  const std::filesystem::path dir = trajectory_dir(id);
+  if (dir.empty()) return std::nullopt;
+  for (const auto format : {TrajectoryFormat::gsd, TrajectoryFormat::lammps}) {
+    const std::string file = analysis::trajectory_file_name(format);
+    std::ifstream in(dir / file, std::ios::binary);
+    if (!in) continue;
+    in.seekg(0, std::ios::end);
+    TrajectoryChunk chunk{file, static_cast<std::uint64_t>(in.tellg()), {}};
+    if (offset < chunk.size) {
+      chunk.bytes.resize(
+          static_cast<std::size_t>(std::min<std::uint64_t>(limit, chunk.size - offset)));
+      in.seekg(static_cast<std::streamoff>(offset));
+      in.read(chunk.bytes.data(), static_cast<std::streamsize>(chunk.bytes.size()));
+      chunk.bytes.resize(static_cast<std::size_t>(in.gcount()));
+    }
+    return chunk;
+  }
+  return std::nullopt;
 }
 
 JobRecord JobManager::extend(std::string_view id, std::int64_t steps) {
@@ -451,8 +503,9 @@ void JobManager::run_started(const std::string& id, const std::optional<JobCheck
                from ? ", from step " + std::to_string(from->step) : std::string());
   const auto started = std::chrono::steady_clock::now();
   Hooks hooks(*this, job.id, running, from ? from->step : 0);
-  const RunOutcome outcome = job.batch.empty() ? run_scene(job.scene, hooks, from)
-                                               : run_sweep_scene(job.scene, hooks, job.batch_index);
+  const RunOutcome outcome = job.batch.empty()
+                                 ? run_scene(job.scene, hooks, from, trajectory_dir(job.id))
+                                 : run_sweep_scene(job.scene, hooks, job.batch_index);
   if (running.lost) return;
   if (outcome.end != RunOutcome::End::stopped || running.cancel) {
     metrics_.job_ended(
@@ -551,6 +604,7 @@ void JobManager::apply_retention() {
 void JobManager::log_pruned(std::int64_t pruned) const {
   if (pruned > 0) {
     spdlog::info("deleted {} finished job(s) beyond the {} kept", pruned, policy_.keep_finished);
+    prune_trajectories();
   }
 }
 

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -45,6 +46,9 @@ struct JobPolicy {
   std::string checkpoint_every = "5s";
   // While the store takes no writes, a paused job tries again this often (and on any commit).
   std::chrono::milliseconds store_retry{1000};
+  // Where jobs write output.trajectory, a directory per job; empty (a fleet's store, whose jobs
+  // move between daemons): scenes with a trajectory are refused.
+  std::filesystem::path trajectories;
 };
 
 class JobManager {
@@ -89,6 +93,15 @@ class JobManager {
   // JobError: shutting down, unknown job, not finished, not extendable, limit exceeded, queue
   // full, store unwritable.
   JobRecord extend(std::string_view id, std::int64_t steps);
+  // A piece of a job's trajectory file (output.trajectory): `limit` bytes from `offset`; none
+  // when the job has written none on this daemon. Throws unknown job.
+  struct TrajectoryChunk {
+    std::string file;        // trajectory.gsd or trajectory.lammpstrj
+    std::uint64_t size = 0;  // of the whole file now
+    std::string bytes;
+  };
+  std::optional<TrajectoryChunk> trajectory(std::string_view id, std::uint64_t offset,
+                                            std::size_t limit) const;
   // Why a job is paused (it waits for the store to take writes); nullopt when it is not.
   std::optional<std::string> paused(std::string_view id) const;
   // The job.state notification that announced the pause, for a watcher that joins during it.
@@ -140,6 +153,9 @@ class JobManager {
   void set_paused(const std::string& id, JobState state, std::optional<std::string> reason);
   void apply_retention();
   void log_pruned(std::int64_t pruned) const;
+  std::filesystem::path trajectory_dir(std::string_view id) const;
+  void remove_trajectory(std::string_view id) const;
+  void prune_trajectories() const;
 
   JobStore& store_;
   FrameHub& hub_;

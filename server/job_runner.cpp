@@ -6,6 +6,7 @@
 
 #include "grainstorm/analysis/run_probe.hpp"
 #include "grainstorm/analysis/sweep_output.hpp"
+#include "grainstorm/analysis/trajectory.hpp"
 #include "grainstorm/protocol/frame_json.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 #include "grainstorm/simulation.hpp"
@@ -13,18 +14,22 @@
 namespace grainstorm::server {
 namespace {
 
-// With `probe`, each frame goes to it too, and no checkpoints are taken.
+// With `probe`, each frame goes to it too, and no checkpoints are taken. With `trajectory`, its
+// frames reach the disk before a checkpoint that counts them.
 class HookObserver final : public Observer {
  public:
-  HookObserver(RunHooks& hooks, std::int64_t frames, Observer* probe = nullptr)
-      : hooks_(hooks), frames_(frames), probe_(probe) {}
+  HookObserver(RunHooks& hooks, std::int64_t frames, Observer* probe = nullptr,
+               analysis::TrajectoryRecorder* trajectory = nullptr)
+      : hooks_(hooks), frames_(frames), probe_(probe), trajectory_(trajectory) {}
   void on_frame(const Frame& frame) override {
     if (probe_ != nullptr) probe_->on_frame(frame);
     hooks_.on_frame(frame.seq, frame.step, frame.grains, protocol::to_json(frame).dump());
     frames_ = frame.seq + 1;
   }
   void at_step(const Simulation& sim) override {
+    if (trajectory_ != nullptr) trajectory_->record(sim);
     if (probe_ == nullptr && hooks_.checkpoint_due(sim.step())) {
+      if (trajectory_ != nullptr) trajectory_->sync();
       hooks_.on_checkpoint(checkpoint(sim));
     }
   }
@@ -38,6 +43,7 @@ class HookObserver final : public Observer {
   RunHooks& hooks_;
   std::int64_t frames_;
   Observer* probe_;
+  analysis::TrajectoryRecorder* trajectory_;
 };
 
 // Runs `body` and turns what it throws into a failed outcome.
@@ -66,15 +72,32 @@ std::unique_ptr<Simulation> simulation(const Scene& scene,
   }
 }
 
+std::unique_ptr<analysis::TrajectoryRecorder> recorder(const Scene& scene,
+                                                       const std::filesystem::path& dir,
+                                                       const std::optional<JobCheckpoint>& from) {
+  if (!scene.output.trajectory || dir.empty()) return nullptr;
+  const TrajectoryFormat format = scene.output.trajectory->format;
+  std::filesystem::create_directories(dir);
+  return std::make_unique<analysis::TrajectoryRecorder>(
+      scene, analysis::open_trajectory(format, dir / analysis::trajectory_file_name(format),
+                                       from ? std::optional(from->step) : std::nullopt));
+}
+
 }  // namespace
 
 RunOutcome run_scene(std::string_view scene_json, RunHooks& hooks,
-                     const std::optional<JobCheckpoint>& from) {
+                     const std::optional<JobCheckpoint>& from,
+                     const std::filesystem::path& trajectory_dir) {
   return guarded([&](RunOutcome& outcome) {
     const Scene scene = protocol::parse_scene_text(scene_json);
     const auto sim = simulation(scene, from);
-    HookObserver observer(hooks, from ? from->frames : 0);
+    const auto trajectory_recorder = recorder(scene, trajectory_dir, from);
+    HookObserver observer(hooks, from ? from->frames : 0, nullptr, trajectory_recorder.get());
     const Summary summary = sim->run(observer);
+    if (trajectory_recorder) {
+      if (!summary.stopped) trajectory_recorder->record(*sim, true);
+      trajectory_recorder->sync();
+    }
     outcome.summary = protocol::to_json(summary, scene).dump();
     outcome.end = summary.stopped ? RunOutcome::End::stopped : RunOutcome::End::completed;
     outcome.last = observer.checkpoint(*sim);

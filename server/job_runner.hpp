@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -35,9 +36,12 @@ struct RunOutcome {
 
 // `scene_json` is a completed scene as the store keeps it; the run is the same, bit for bit, as
 // `grainstorm run` of that scene. With `from`, it goes on from that checkpoint of the scene (a
-// checkpoint the core refuses fails the run, with the reason).
+// checkpoint the core refuses fails the run, with the reason). A scene with output.trajectory
+// writes it into the directory `trajectory_dir` (analysis::trajectory_file_name; cut back to
+// `from`'s step), synced before each checkpoint; with no directory, none is written.
 RunOutcome run_scene(std::string_view scene_json, RunHooks& hooks,
-                     const std::optional<JobCheckpoint>& from = std::nullopt);
+                     const std::optional<JobCheckpoint>& from = std::nullopt,
+                     const std::filesystem::path& trajectory_dir = {});
 
 // A run of a batch: measured as `grainstorm sweep` measures its runs (analysis::RunProbe), its
 // summary gains `sweep_run` (analysis::result_json, with `index`). It takes no checkpoints, since

@@ -94,6 +94,8 @@ int serve(gs::Options& options) {
   if (options.workers == 0) options.workers = cores;
   if (options.jobs.max_threads == 0) options.jobs.max_threads = cores;
   const std::unique_ptr<gs::JobStore> store = open_store(options);
+  if (options.store_url.empty())
+    options.policy.trajectories = std::filesystem::path(options.data) / "trajectories";
   gs::FrameHub hub;
   gs::JobQueue queue(options.queue_capacity);
   std::optional<gs::Fleet> fleet;

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "batches.hpp"
+#include "grainstorm/protocol/base64.hpp"
 #include "grainstorm/protocol/rpc.hpp"
 #include "grainstorm/protocol/scene_json.hpp"
 #include "params.hpp"
@@ -184,6 +185,28 @@ json result(const MethodContext& ctx, const json& params) {
   return out;
 }
 
+// A page of job.trajectory: 256 KiB of the file, 342 KiB of base64.
+constexpr std::int64_t kMaxTrajectoryChunk = 256 * 1024;
+
+json trajectory(const MethodContext& ctx, const json& params) {
+  const Params p(params, {"id", "offset", "limit"});
+  const std::string id = p.string("id");
+  const auto offset = p.optional_int("offset", 0, kMaxInt).value_or(0);
+  const auto limit = p.optional_int("limit", 1, kMaxTrajectoryChunk).value_or(kMaxTrajectoryChunk);
+  const auto chunk =
+      ctx.jobs.trajectory(id, static_cast<std::uint64_t>(offset), static_cast<std::size_t>(limit));
+  if (!chunk) {
+    throw rpc::invalid_params("/id", "job " + id +
+                                         " has no trajectory on this server: its scene has no "
+                                         "output.trajectory, or it has not started");
+  }
+  return {{"id", id},
+          {"file", chunk->file},
+          {"size", chunk->size},
+          {"offset", offset},
+          {"data", protocol::base64_encode(chunk->bytes)}};
+}
+
 json submit_batch(const MethodContext& ctx, const json& params) {
   authorize(ctx, params, "batch.submit");
   const Params p(params, {"scene", "grid", "priority", "id"});
@@ -247,6 +270,7 @@ void add_methods(Dispatcher& dispatcher, const MethodContext& ctx) {
   add("job.watch",
       [c](const json& params, Connection& caller) { return watch(*c, params, caller); });
   add("job.result", [c](const json& params, Connection&) { return result(*c, params); });
+  add("job.trajectory", [c](const json& params, Connection&) { return trajectory(*c, params); });
   add(
       "batch.submit", [c](const json& params, Connection&) { return submit_batch(*c, params); },
       W::yes);

@@ -23,28 +23,28 @@ struct Kept {
   std::optional<std::int64_t> last_step;
 };
 
-// The frames of an existing dump up to `through_step`.
+// The frames of an existing dump up to `through_step`: the file is cut where the first later
+// frame starts, or a frame whose step was never written (a write cut short).
 Kept scan(const fs::path& path, std::int64_t through_step) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read the trajectory " + path.string());
   Kept kept;
   std::string line;
-  std::uintmax_t frame_start = 0;
+  std::optional<std::uintmax_t> open_frame;  // where a frame not yet known to be kept starts
   bool first = true;
-  for (std::uintmax_t at = 0; std::getline(in, line);
-       at = static_cast<std::uintmax_t>(in.tellg())) {
+  for (std::uintmax_t at = 0; std::getline(in, line); at = static_cast<std::uintmax_t>(in.tellg())) {
     if (first && line != "ITEM: TIME") {
       throw std::runtime_error(path.string() + " is not a LAMMPS dump this program wrote");
     }
     first = false;
-    if (line == "ITEM: TIME") frame_start = at;
+    if (line == "ITEM: TIME") open_frame = at;
     if (line != "ITEM: TIMESTEP") continue;
     std::int64_t step = 0;
-    if (!(in >> step)) throw std::runtime_error(path.string() + ": a TIMESTEP without a step");
-    if (step > through_step) return {frame_start, kept.last_step};
+    if (!(in >> step) || step > through_step) break;
     kept.last_step = step;
+    open_frame.reset();
   }
-  kept.bytes = fs::file_size(path);
+  kept.bytes = open_frame ? *open_frame : fs::file_size(path);
   return kept;
 }
 

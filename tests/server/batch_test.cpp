@@ -147,6 +147,11 @@ TEST_F(DaemonTest, BadGridsAreRefusedWithTheirPathAndNothingIsQueued) {
   const json invalid = error({{"qstar", {-1}}});
   EXPECT_EQ(invalid.at("code"), -32602);
   EXPECT_EQ(invalid.at("data").at("path"), "/scene/effects/field/levitation_charge");
+  json with_trajectory = kBase;
+  with_trajectory["output"]["trajectory"] = {{"every", 100}};
+  const json trajectory =
+      client->call("batch.submit", {{"scene", with_trajectory}, {"grid", {{"seeds", 2}}}});
+  EXPECT_EQ(trajectory.at("error").at("data").at("path"), "/scene/output/trajectory");
   EXPECT_EQ(client->call("batch.status", {{"id", "b-none"}}).at("error").at("code"), -32001);
   EXPECT_TRUE(client->result("job.list").at("jobs").empty());
 }

@@ -1,6 +1,7 @@
 // The CLI's remote commands against a real daemon: output, and exit status = job outcome.
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <thread>
 
 #include "cli_process.hpp"
@@ -101,6 +102,53 @@ TEST_F(ClientCommandsTest, ExtendWithServerExtendsASucceededJob) {
   const auto local = cli_test::run(scratch, {"extend", "c-ext", "--steps", "5"});
   EXPECT_EQ(local.exit_code, 2);
   EXPECT_NE(local.err.find("a job id needs --server"), std::string::npos) << local.err;
+}
+
+// A job's output.trajectory is fetched (`grainstorm trajectory`) byte for byte equal to the one
+// `grainstorm run` writes, also after the daemon was killed mid-run and went on from a
+// checkpoint; job.delete takes it along. A fleet's store refuses such a scene.
+TEST_F(ClientCommandsTest, AJobsTrajectoryIsARunsAfterAKillAndGoesWithTheJob) {
+  json scene = tiny_scene(6, 6000, 100);
+  scene["output"]["trajectory"] = {{"every", 300}, {"format", "lammps"}};
+  const auto file = scratch.write("scene.json", scene.dump());
+  const auto local =
+      cli_test::run(scratch, {"run", file.string(), "--out", (scratch.dir() / "local").string()});
+  ASSERT_EQ(local.exit_code, 0) << local.err;
+  const std::string expected = scratch.read("local/trajectory.lammpstrj");
+  start({"--workers", "1", "--checkpoint-every", "700"});
+  if (postgres_host()) {
+    const auto refused = grainstorm({"submit", file.string()});
+    EXPECT_EQ(refused.exit_code, 2) << refused.err;
+    EXPECT_NE(refused.err.find("/scene/output/trajectory"), std::string::npos) << refused.err;
+    return;
+  }
+  ASSERT_EQ(grainstorm({"submit", file.string(), "--id", "t-1"}).exit_code, 0);
+  {
+    auto rpc = connect();
+    json status;
+    do {
+      status = rpc->result("job.status", {{"id", "t-1"}});
+    } while (status["state"] == "queued" || status["progress"]["step"].get<std::int64_t>() < 1500);
+  }
+  daemon->kill9();
+  start({"--workers", "1", "--checkpoint-every", "700"});
+  auto rpc = connect();
+  const json done = wait_for_state(*rpc, "t-1", "succeeded");
+  EXPECT_GE(done["attempts"].get<int>(), 2);
+  const auto fetched =
+      grainstorm({"trajectory", "t-1", "--out", (scratch.dir() / "t.lammpstrj").string()});
+  ASSERT_EQ(fetched.exit_code, 0) << fetched.err;
+  EXPECT_NE(fetched.out.find("bytes of trajectory.lammpstrj written to"), std::string::npos)
+      << fetched.out;
+  EXPECT_TRUE(scratch.read("t.lammpstrj") == expected) << "the fetched trajectory differs";
+
+  const json plain = rpc->call("job.submit", {{"scene", tiny_scene(7, 300, 100)}, {"id", "t-2"}});
+  wait_for_state(*rpc, "t-2", "succeeded");
+  const auto none = grainstorm({"trajectory", "t-2"});
+  EXPECT_EQ(none.exit_code, 2) << none.err;
+  EXPECT_NE(none.err.find("has no trajectory on this server"), std::string::npos) << none.err;
+  ASSERT_EQ(grainstorm({"delete", "t-1"}).exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "data" / "trajectories" / "job-t-1"));
 }
 
 // What a newcomer reads: an empty list says so, a cancel says what it did, a result reads like

@@ -61,11 +61,6 @@ TEST_F(DaemonTest, EachBadMessageGetsItsErrorWhileAnotherStreamContinues) {
   EXPECT_EQ(error_code(invalid), -32602);
   EXPECT_EQ(invalid.at("error").at("data").at("path"), "/scene/grains/count");
   EXPECT_FALSE(invalid.at("error").at("data").at("reason").get<std::string>().empty());
-  json with_trajectory = tiny_scene();
-  with_trajectory["output"]["trajectory"] = {{"every", 100}};
-  const json refused = bad->call("job.submit", {{"scene", with_trajectory}});
-  EXPECT_EQ(error_code(refused), -32602);
-  EXPECT_EQ(refused.at("error").at("data").at("path"), "/scene/output/trajectory");
   const json unknown = bad->call("job.watch", {{"id", "no-such-job"}});
   EXPECT_EQ(error_code(unknown), -32001);
   EXPECT_EQ(error_code(bad->call("job.status", {{"id", "x"}, {"extra", 1}})), -32602);
