@@ -1,6 +1,7 @@
 #include "cli_process.hpp"
 
 #include <fcntl.h>
+#include <pty.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -72,6 +73,37 @@ Outcome run(const Scratch& scratch, const std::vector<std::string>& args) {
   o.exit_code = wait_exit_code(start(scratch, args));
   o.out = scratch.read("stdout");
   o.err = scratch.read("stderr");
+  return o;
+}
+
+Outcome run_in_terminal(const Scratch& scratch, const std::vector<std::string>& args) {
+  int terminal = -1, side = -1;
+  if (::openpty(&terminal, &side, nullptr, nullptr, nullptr) != 0) {
+    throw std::runtime_error("openpty failed");
+  }
+  std::vector<std::string> argv_text{GRAINSTORM_CLI};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string out = (scratch.dir() / "stdout").string();
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, side, 2);
+  posix_spawn_file_actions_addclose(&actions, terminal);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(side);
+  if (rc != 0) throw std::runtime_error("cannot start " + argv_text[0]);
+  Outcome o;
+  // The terminal reads EIO once the child, its last writer, is gone.
+  char chunk[4096];
+  for (ssize_t n; (n = ::read(terminal, chunk, sizeof chunk)) > 0;) o.err.append(chunk, n);
+  ::close(terminal);
+  o.exit_code = wait_exit_code(pid);
+  o.out = scratch.read("stdout");
   return o;
 }
 

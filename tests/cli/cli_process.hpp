@@ -35,6 +35,9 @@ class Scratch {
 pid_t start(const Scratch& scratch, const std::vector<std::string>& args);
 int wait_exit_code(pid_t pid);
 Outcome run(const Scratch& scratch, const std::vector<std::string>& args);
+// As run(), with stderr on a pseudo-terminal (what a user at a terminal sees there, escapes
+// included) and stdout to a file.
+Outcome run_in_terminal(const Scratch& scratch, const std::vector<std::string>& args);
 
 std::vector<std::string> lines(const std::string& text);
 

@@ -84,6 +84,22 @@ TEST(CliRun, ATrajectoryIsWrittenToTheRunDirectory) {
   EXPECT_EQ(steps, (std::vector<std::string>{"0", "80", "160", "200"}));
 }
 
+// At a terminal, stderr gets a progress bar with the rate and the time left; stdout stays clean.
+TEST(CliRun, AtATerminalTheProgressBarShowsTheRateAndTheTimeLeft) {
+  Scratch scratch;
+  json scene = json::parse(kTinyScene);
+  scene["run"]["steps"] = 4000;
+  scene["output"]["every"] = 100;
+  const auto file = scratch.write("scene.json", scene.dump());
+  const Outcome o = run_in_terminal(scratch, {"run", file.string()});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.err.find("step 4000/4000"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find(" steps/s  "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find(" s left"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("\033[K"), std::string::npos) << "the bar is cleared before the output";
+  EXPECT_EQ(o.out.find("steps/s  "), std::string::npos) << "no bar on stdout";
+}
+
 // Polls until the run has produced a frame, so the signal lands mid-run.
 bool wait_for_frames(const Scratch& scratch) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
