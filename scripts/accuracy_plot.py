@@ -5,8 +5,9 @@ Usage: accuracy_plot.py STUDY.json [STUDY.json ...] --table TABLE.md --plot PLOT
 The table has one block per study: cost (dt, steps, wall time per run, particle-steps/s) and, per
 observable, the relative error against the finest setting of its ladder with its noise (standard
 error across seeds); significant biases (beyond 2 noise) in bold. The plot shows |relative error|
-against wall time per run, one panel per observable: filled markers are significant, hollow ones
-are within the noise.
+against wall time per run on log axes, one panel per observable and a line per ladder: filled
+markers are significant, hollow ones are within the noise; bars are the noise (a bar that reaches
+zero runs off the bottom of the panel) and errors below 1e-5 % (rounding) sit on the panel's floor.
 """
 import argparse
 import json
@@ -45,47 +46,99 @@ def table(studies):
     return "\n".join(lines)
 
 
+FLOOR = 1e-5  # % : smaller |relative errors| (rounding-level) are drawn on the floor of the panel
+
+
+def plain(value, _pos=None):
+    """A tick label without exponents: 0.001, 0.5, 3, 20, 1e+04 only where it must."""
+    return f"{value:g}"
+
+
 def plot(studies, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-    fig, axes = plt.subplots(2, 3, figsize=(13, 7.5))
-    styles = {"steps_per_contact": "o", "stiffness": "s"}
+    fig = plt.figure(figsize=(13, 8.5), constrained_layout=True)
+    grid = fig.add_gridspec(3, 3, height_ratios=[1, 1, 0.13])
+    axes = [fig.add_subplot(grid[r, c]) for r in range(2) for c in range(3)]
+    styles = {"steps_per_contact": ("o", "n_c"), "stiffness": ("s", "K1")}
     colors = ["tab:blue", "tab:orange", "tab:green", "tab:red"]
-    for ax, name in zip(axes.flat, OBSERVABLES):
+    walls = [s["wall_seconds"] for study in studies for s in study["settings"]]
+    xticks = [t for t in (1, 1.5, 2, 3, 5, 7, 10, 15, 20, 30, 50, 70, 100, 150, 200, 300, 500)
+              if min(walls) / 1.3 <= t <= max(walls) * 1.3]
+    for ax, name in zip(axes, OBSERVABLES):
+        low, high, floored = math.inf, 0.0, False
         for color, study in zip(colors, studies):
-            for ladder, marker in styles.items():
-                rows = [s for s in study["settings"] if s["ladder"] == ladder]
+            for ladder, (marker, _) in styles.items():
+                rows = sorted((s for s in study["settings"] if s["ladder"] == ladder),
+                              key=lambda s: s["wall_seconds"])
+                xs, ys = [], []
                 for s in rows:
                     o = s["observables"][name]
                     if o["relative_error"] is None or o["relative_error"] == 0:
-                        continue
+                        continue  # the reference setting of the ladder
                     y = 100 * abs(o["relative_error"])
                     err = 100 * (o["relative_noise"] or 0)
-                    # a log axis cannot show a bar below zero: clip it just above
-                    ax.errorbar(s["wall_seconds"], y, yerr=[[min(err, 0.9 * y)], [err]],
-                                marker=marker, color=color, capsize=2,
-                                mfc=color if o["significant"] else "none", ls="none")
+                    if y < FLOOR:
+                        y, floored = FLOOR, True
+                    else:
+                        low = min(low, y)
+                    high = max(high, y + err)
+                    # a log axis cannot show a bar below zero: a bar reaching zero runs off the
+                    # bottom of the panel
+                    below = err if err < y else y - FLOOR / 10
+                    ax.errorbar(s["wall_seconds"], y, yerr=[[below], [err]], marker=marker,
+                                ms=6, mew=1.4, color=color, ecolor=color, elinewidth=1,
+                                capsize=3, capthick=1, alpha=0.9, ls="none", zorder=3,
+                                mfc=color if o["significant"] else "white")
                     label = s["steps_per_contact"] if ladder == "steps_per_contact" else s["stiffness"]
-                    ax.annotate(f"{label:g}", (s["wall_seconds"], y), fontsize=6,
-                                xytext=(3, 3), textcoords="offset points", color=color)
+                    if y > FLOOR:  # the floor's labels would pile up
+                            ax.annotate(f"{label:g}", (s["wall_seconds"], y), fontsize=6.5,
+                                    color=color, xytext=(4, 3), textcoords="offset points",
+                                    zorder=4)
+                    xs.append(s["wall_seconds"])
+                    ys.append(y)
+                ax.plot(xs, ys, color=color, lw=0.8, alpha=0.35, zorder=2)
         ax.set_xscale("log")
         ax.set_yscale("log")
+        bottom = FLOOR / 2.5 if floored else max(FLOOR, low / 3)
+        top = max(high * 2, bottom * 100)
+        ax.set_ylim(bottom, top)
+        ax.set_xlim(min(walls) / 1.15, max(walls) * 1.15)
+        ax.xaxis.set_major_locator(matplotlib.ticker.FixedLocator(xticks))
+        ax.xaxis.set_major_formatter(FuncFormatter(plain))
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        # fewer than 2.5 decades: label 1, 2, 5 of each decade, else the decades alone
+        subs = (1.0, 2.0, 5.0) if math.log10(top / bottom) < 2.5 else (1.0,)
+        ax.yaxis.set_major_locator(LogLocator(base=10, subs=subs, numticks=8))
+        ax.yaxis.set_major_formatter(FuncFormatter(plain))
+        ax.yaxis.set_minor_formatter(NullFormatter())
+        if floored:
+            ax.axhline(FLOOR, color="0.5", lw=0.8, ls=":", zorder=1)
+            ax.text(0.99, 0.98, f"dotted floor: |error| < {FLOOR:g} % (rounding)",
+                    transform=ax.transAxes, ha="right", va="top", fontsize=7, color="0.35")
         ax.set_title(name)
         ax.set_xlabel("wall seconds per run")
-        ax.set_ylabel("|relative error| %")
-        ax.grid(True, which="both", alpha=0.3)
+        ax.set_ylabel("|relative error| (%)")
+        ax.grid(True, which="major", alpha=0.35)
+        ax.grid(True, which="minor", alpha=0.12)
     handles = []
     for color, study in zip(colors, studies):
-        for ladder, marker in styles.items():
-            handles.append(plt.Line2D([], [], color=color, marker=marker, ls="none",
-                                      label=f"{study['scene']}: {ladder} ladder"))
-    fig.legend(handles=handles, loc="lower center", ncol=4, fontsize=8)
-    fig.suptitle("Error against the finest setting vs cost (filled: significant, hollow: within "
-                 "noise; labels: n_c or K1)")
-    fig.tight_layout(rect=(0, 0.05, 1, 0.96))
+        for ladder, (marker, symbol) in styles.items():
+            handles.append(plt.Line2D([], [], color=color, marker=marker, ls="-", lw=0.8,
+                                      label=f"{study['scene']}: {ladder} ladder (labels: {symbol})"))
+    handles.append(plt.Line2D([], [], color="0.3", marker="o", ls="none", label="significant (> 2 noise)"))
+    handles.append(plt.Line2D([], [], color="0.3", marker="o", mfc="white", mew=1.4, ls="none",
+                              label="within the noise"))
+    legend_ax = fig.add_subplot(grid[2, :])
+    legend_ax.axis("off")
+    legend_ax.legend(handles=handles, loc="center", ncol=3, fontsize=8.5, frameon=False)
+    fig.suptitle("|relative error| against the finest setting of each ladder vs wall time per run "
+                 "(bars: noise, one standard error of the difference)")
     fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def main():

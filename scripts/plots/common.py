@@ -105,9 +105,11 @@ def eq3(fit, layers):
     return np.where((x > 0) & (u > 0), a * np.power(np.clip(x, 0, None), 1.5) * np.sqrt(np.clip(u, 0, None)), 0.0)
 
 
-def save(fig, out_dir, name):
+def save(fig, out_dir, name, pad=0.1):
+    """Writes OUT_DIR/NAME at 130 dpi, cropped to the drawn artists with a margin of pad inches
+    (3-d axes need more: their axis labels lie partly outside the box the crop measures)."""
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, name)
-    fig.savefig(path, dpi=130, bbox_inches="tight")
+    fig.savefig(path, dpi=130, bbox_inches="tight", pad_inches=pad)
     plt.close(fig)
     print("wrote", path)
