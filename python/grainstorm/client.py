@@ -8,6 +8,7 @@
         print(c.result(job["id"])["summary"]["averages"])
 """
 
+import base64
 import json
 import os
 import socket
@@ -120,6 +121,19 @@ class Client:
     def result(self, job_id):
         """{id, state, error?, summary?} once the job ended; RpcError -32005 before."""
         return self.call("job.result", {"id": job_id})
+
+    def trajectory(self, job_id, path):
+        """Writes the job's output.trajectory file (job.trajectory, page by page) to `path`;
+        returns its name on the daemon (trajectory.gsd or trajectory.lammpstrj)."""
+        written, name = 0, None
+        with open(path, "wb") as out:
+            while True:
+                page = self.call("job.trajectory", {"id": job_id, "offset": written})
+                name, data = page["file"], base64.b64decode(page["data"], validate=True)
+                out.write(data)
+                written += len(data)
+                if not data or written >= page["size"]:
+                    return name
 
     def watch(self, job_id, from_seq=0, check=False):
         """The job's frames from `from_seq` on, each once and in order, until it ends.

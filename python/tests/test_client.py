@@ -115,3 +115,21 @@ def test_frames_make_a_dataframe_indexed_by_seq(daemon):
         assert list(table.index) == list(range(20))
         assert list(table["charge.mean_abs"]) == [f["charge"]["mean_abs"] for f in frames]
         assert list(table["levitated"]) == [f["levitated"] for f in frames]
+
+
+def test_a_trajectory_is_fetched_equal_to_a_local_runs(daemon, tmp_path):
+    scene = tiny_scene(5, steps=3000)
+    scene["output"]["trajectory"] = {"every": 500, "format": "gsd"}
+    cli = os.environ.get("GRAINSTORM_CLI", os.path.join(ROOT, "build/release/client/grainstorm"))
+    (tmp_path / "scene.json").write_text(json.dumps(scene))
+    subprocess.run([cli, "run", str(tmp_path / "scene.json"), "--out", str(tmp_path / "local")],
+                   check=True, capture_output=True)
+    with Client(daemon) as c:
+        job = c.submit(scene)
+        list(c.watch(job["id"]))
+        name = c.trajectory(job["id"], tmp_path / "fetched.gsd")
+        with pytest.raises(RpcError) as none:
+            c.trajectory(c.submit(tiny_scene(6, steps=200))["id"], tmp_path / "none")
+    assert name == "trajectory.gsd"
+    assert (tmp_path / "fetched.gsd").read_bytes() == (tmp_path / "local/trajectory.gsd").read_bytes()
+    assert none.value.code == -32602 and none.value.data["path"] == "/id"
