@@ -32,7 +32,8 @@ Kept scan(const fs::path& path, std::int64_t through_step) {
   std::string line;
   std::optional<std::uintmax_t> open_frame;  // where a frame not yet known to be kept starts
   bool first = true;
-  for (std::uintmax_t at = 0; std::getline(in, line); at = static_cast<std::uintmax_t>(in.tellg())) {
+  for (std::uintmax_t at = 0; std::getline(in, line);
+       at = static_cast<std::uintmax_t>(in.tellg())) {
     if (first && line != "ITEM: TIME") {
       throw std::runtime_error(path.string() + " is not a LAMMPS dump this program wrote");
     }
