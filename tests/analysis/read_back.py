@@ -1,17 +1,22 @@
 """Reads a trajectory or snapshot with a reader that shares no code with grainstorm and compares
 it with the reference the test wrote from Simulation::snapshot().
 
-    read_back.py gsd|lammps|vtp|extxyz|paraview FILE REFERENCE.json
+    read_back.py gsd|lammps|vtp|extxyz|paraview|paraview-gsd FILE REFERENCE.json
 
 Exits 0 when every value matches (exactly, at the precision the format stores), else prints the
 first difference and exits 1. gsd: gsd.hoomd (python3-gsd); lammps: the parser below, written from
 the LAMMPS `dump custom` documentation; vtp: vtkXMLPolyDataReader (python3-vtk9); extxyz: ASE
-(python3-ase); paraview: ParaView's own reader of the .vtp, under pvbatch.
+(python3-ase); paraview: ParaView's own reader of the .vtp, under pvbatch; paraview-gsd: the GSD
+trajectory through scripts/paraview/grainstorm_gsd_reader.py, under pvbatch, every time step.
 """
 import json
 import sys
 
+import os
+
 import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def fail(message):
@@ -144,6 +149,43 @@ def read_paraview(path, ref):
     return 1
 
 
+def python_plugins_on_python_311():
+    """Debian 12's ParaView 5.11 loads Python plugins with inspect.getargspec, which Python 3.11
+    removed: give it back, as scripts/paraview/grainstorm_gsd_reader.py's usage says."""
+    import collections
+    import inspect
+    if not hasattr(inspect, "getargspec"):
+        spec = collections.namedtuple("ArgSpec", "args varargs keywords defaults")
+        inspect.getargspec = lambda f: spec(*inspect.getfullargspec(f)[:4])
+
+
+def read_paraview_gsd(path, ref):
+    python_plugins_on_python_311()
+    from paraview.simple import LoadPlugin, OpenDataFile
+    from vtk.util.numpy_support import vtk_to_numpy
+    LoadPlugin(os.path.join(ROOT, "scripts/paraview/grainstorm_gsd_reader.py"), ns=globals())
+    reader = OpenDataFile(path)
+    times = list(reader.TimestepValues)
+    same("time steps", times, [f["time"] for f in ref["frames"]])
+    half = np.asarray(ref["box"]) / 2
+    for t, want in zip(times, ref["frames"]):
+        tag = f"step {want['step']}: "
+        reader.UpdatePipeline(t)
+        data = reader.GetClientSideObject().GetOutputDataObject(0)
+        same(tag + "points", vtk_to_numpy(data.GetPoints().GetData()),
+             np.float32(np.asarray(want["pos"]) - half).astype(np.float64) + half)
+        same(tag + "verts", data.GetNumberOfVerts(), len(want["id"]))
+        points = data.GetPointData()
+        for name, values in [("id", want["id"]), ("contacts", want["contacts"]),
+                             ("top", want["top"]), ("bottom", want["bottom"]),
+                             ("diameter", np.float32(want["diameter"])),
+                             ("velocity", np.float32(want["vel"])),
+                             ("charge", np.float32(charge(want)))]:
+            same(tag + name, vtk_to_numpy(points.GetArray(name)), values)
+        same(tag + "step", data.GetFieldData().GetArray("step").GetValue(0), want["step"])
+    return len(times)
+
+
 def read_extxyz(path, ref):
     import ase.io
     atoms = ase.io.read(path, format="extxyz")
@@ -166,7 +208,8 @@ def main():
     mode, path, reference = sys.argv[1:4]
     ref = json.load(open(reference))
     readers = {"gsd": read_gsd, "lammps": read_lammps, "vtp": read_vtp,
-               "paraview": read_paraview, "extxyz": read_extxyz}
+               "paraview": read_paraview, "paraview-gsd": read_paraview_gsd,
+               "extxyz": read_extxyz}
     print(f"{mode}: {readers[mode](path, ref)} frame(s) equal to the snapshots")
 
 

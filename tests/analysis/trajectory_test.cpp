@@ -93,8 +93,8 @@ class TrajectoryTest : public ::testing::Test {
   std::string read_back(const std::string& mode, const fs::path& file, const json& ref) {
     const fs::path ref_file = path("reference.json");
     std::ofstream(ref_file) << ref.dump();
-    const std::string command = std::string(mode == "paraview" ? PVBATCH : PYTHON3) + " " +
-                                READ_BACK + " " + mode + " " + file.string() + " " +
+    const std::string command = std::string(mode.starts_with("paraview") ? PVBATCH : PYTHON3) +
+                                " " + READ_BACK + " " + mode + " " + file.string() + " " +
                                 ref_file.string() + " 2>&1";
     std::FILE* pipe = ::popen(command.c_str(), "r");
     if (pipe == nullptr) return "cannot start " + command;
@@ -115,6 +115,14 @@ TEST_F(TrajectoryTest, GsdReadsBackEqualToTheSnapshots) {
   const json ref = full_run(scene, path("run.gsd"));
   ASSERT_EQ(ref["frames"].size(), 5u);  // steps 0, 300, 600, 900 and the last, 1100
   EXPECT_EQ(read_back("gsd", path("run.gsd"), ref), "");
+}
+
+// ParaView 5.11 reads no GSD; scripts/paraview/grainstorm_gsd_reader.py is its reader.
+TEST_F(TrajectoryTest, ParaViewOpensTheGsdTrajectoryWithTheProjectsReader) {
+  if (!fs::exists(PVBATCH)) GTEST_SKIP() << PVBATCH << " is not installed";
+  const Scene scene = bed(TrajectoryFormat::gsd);
+  const json ref = full_run(scene, path("run.gsd"));
+  EXPECT_EQ(read_back("paraview-gsd", path("run.gsd"), ref), "");
 }
 
 TEST_F(TrajectoryTest, LammpsDumpReadsBackEqualToTheSnapshots) {
