@@ -1,15 +1,17 @@
 # grainstormd in a container. Build from the repository root:
 #   docker build -f docker/Dockerfile -t grainstorm .
-# The build stage runs the same scripts as the README (scripts/install-deps.sh, scripts/build.sh),
-# so a native CI run of those scripts exercises every build step of this image.
+# (podman: `podman build --format docker ...`, or the OCI format drops the HEALTHCHECK;
+# scripts/container-check.sh builds, runs and checks it.) The build stage runs the README's
+# scripts, with the packages and the preset of the two programs alone (scripts/install-deps.sh
+# --build, the `image` preset: no tests, no benchmarks).
 
 FROM debian:bookworm AS build
 WORKDIR /src
 # Dependencies first: this layer stays cached until the package list changes.
 COPY scripts/install-deps.sh scripts/install-deps.sh
-RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN scripts/install-deps.sh --build && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN scripts/build.sh release
+RUN scripts/build.sh image
 
 FROM debian:bookworm-slim AS runtime
 # Only the shared libraries the two binaries link (ldd build/release/server/grainstormd).
@@ -19,8 +21,8 @@ RUN apt-get update -qq \
     && rm -rf /var/lib/apt/lists/* \
     && groupadd --system grainstorm \
     && useradd --system --gid grainstorm --home-dir /var/lib/grainstorm --create-home grainstorm
-COPY --from=build /src/build/release/server/grainstormd /usr/local/bin/grainstormd
-COPY --from=build /src/build/release/client/grainstorm /usr/local/bin/grainstorm
+COPY --from=build /src/build/image/server/grainstormd /usr/local/bin/grainstormd
+COPY --from=build /src/build/image/client/grainstorm /usr/local/bin/grainstorm
 COPY --from=build /src/scenes /usr/local/share/grainstorm/scenes
 
 USER grainstorm

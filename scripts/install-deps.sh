@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
-# Installs the Debian packages grainstorm builds with (Debian bookworm). Safe to rerun; the Docker
-# build stage runs this same script.
+# Installs the Debian packages grainstorm builds and tests with (Debian bookworm). Safe to rerun.
+# Usage: scripts/install-deps.sh [--build]
+#   --build: only what builds the two programs (the image preset; the container's build stage).
 set -euo pipefail
-# clang and libclang-rt-dev (libFuzzer, the sanitizers' runtimes for clang) build the fuzzers;
-# postgresql is the server the fleet tests start in a temporary directory; chromium opens the
-# dashboard in the browser test and promtool (prometheus) checks /metrics; the Python client's
-# tests run with pytest and pandas, in a venv for its pip install; python3-gsd, python3-vtk9,
-# python3-ase and python3-paraview (pvbatch) read the trajectories and snapshots back.
-packages=(cmake ninja-build g++ libboost-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev
-          libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libsqlite3-dev libpq-dev pkgconf
-          clang libclang-rt-dev postgresql chromium prometheus
-          python3-pytest python3-pandas python3-venv
-          python3-gsd python3-vtk9 python3-ase python3-paraview)
+build=(cmake ninja-build g++ libboost-dev nlohmann-json3-dev libeigen3-dev libspdlog-dev
+       libcli11-dev libsqlite3-dev libpq-dev pkgconf)
+# The tests and benchmarks: clang and libclang-rt-dev (libFuzzer, the sanitizers' runtimes for
+# clang) build the fuzzers; postgresql is the server the fleet tests start in a temporary
+# directory; chromium opens the dashboard in the browser test and promtool (prometheus) checks
+# /metrics; the Python client's tests run with pytest and pandas, in a venv for its pip install;
+# python3-gsd, python3-vtk9, python3-ase and python3-paraview (pvbatch) read the trajectories and
+# snapshots back; python3-matplotlib draws the figures and plot_run.py's run plots.
+tests=(libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-dev postgresql chromium
+       prometheus python3-pytest python3-pandas python3-venv python3-matplotlib
+       python3-gsd python3-vtk9 python3-ase python3-paraview)
+packages=("${build[@]}")
+[ "${1:-}" = "--build" ] || packages+=("${tests[@]}")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
