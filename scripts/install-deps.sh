@@ -9,11 +9,13 @@ build=(cmake ninja-build g++ libboost-dev nlohmann-json3-dev libeigen3-dev libsp
 # clang) build the fuzzers; postgresql is the server the fleet tests start in a temporary
 # directory; chromium opens the dashboard in the browser test and promtool (prometheus) checks
 # /metrics; the Python client's tests run with pytest and pandas, in a venv for its pip install;
-# python3-gsd, python3-vtk9, python3-ase and python3-paraview (pvbatch) read the trajectories and
-# snapshots back; python3-matplotlib draws the figures and plot_run.py's run plots.
+# python3-gsd, python3-vtk9 and python3-ase read the trajectories and snapshots back;
+# python3-matplotlib draws the figures and plot_run.py's run plots. ParaView's Python
+# (python3-paraview) conflicts with python3-vtk9 in Debian 12, so the ParaView tests run only where
+# it is installed instead (docs/trajectories.md).
 tests=(libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-dev postgresql chromium
        prometheus python3-pytest python3-pandas python3-venv python3-matplotlib
-       python3-gsd python3-vtk9 python3-ase python3-paraview)
+       python3-gsd python3-vtk9 python3-ase)
 packages=("${build[@]}")
 [ "${1:-}" = "--build" ] || packages+=("${tests[@]}")
 missing=()

@@ -117,9 +117,15 @@ TEST_F(TrajectoryTest, GsdReadsBackEqualToTheSnapshots) {
   EXPECT_EQ(read_back("gsd", path("run.gsd"), ref), "");
 }
 
+// ParaView's Python (python3-paraview) conflicts with python3-vtk9 in Debian 12: the ParaView
+// tests run where it is installed instead.
+bool paraview_python() {
+  return fs::exists(PVBATCH) && fs::exists("/usr/lib/python3/dist-packages/paraview/simple.py");
+}
+
 // ParaView 5.11 reads no GSD; scripts/paraview/grainstorm_gsd_reader.py is its reader.
 TEST_F(TrajectoryTest, ParaViewOpensTheGsdTrajectoryWithTheProjectsReader) {
-  if (!fs::exists(PVBATCH)) GTEST_SKIP() << PVBATCH << " is not installed";
+  if (!paraview_python()) GTEST_SKIP() << "no ParaView Python (python3-paraview)";
   const Scene scene = bed(TrajectoryFormat::gsd);
   const json ref = full_run(scene, path("run.gsd"));
   EXPECT_EQ(read_back("paraview-gsd", path("run.gsd"), ref), "");
@@ -182,7 +188,7 @@ TEST_F(TrajectoryTest, SnapshotsLoadEveryArrayWithTheDefaultReaders) {
   xyz.close();
   EXPECT_EQ(read_back("vtp", path("last.vtp"), last), "");
   EXPECT_EQ(read_back("extxyz", path("last.xyz"), last), "");
-  if (fs::exists(PVBATCH)) {
+  if (paraview_python()) {
     EXPECT_EQ(read_back("paraview", path("last.vtp"), last), "");
   }
 }
