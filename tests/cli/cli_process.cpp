@@ -43,7 +43,12 @@ std::string Scratch::read(const std::string& name) const {
   return text.str();
 }
 
-pid_t start(const Scratch& scratch, const std::vector<std::string>& args) {
+namespace {
+
+// The binary with `args`, stdout to the scratch's "stdout" file and stderr to its "stderr" file,
+// or, with a terminal, to that terminal's `side` (its other end, `terminal`, closed in the child).
+pid_t spawn(const Scratch& scratch, const std::vector<std::string>& args, int side = -1,
+            int terminal = -1) {
   std::vector<std::string> argv_text{GRAINSTORM_CLI};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -54,12 +59,23 @@ pid_t start(const Scratch& scratch, const std::vector<std::string>& args) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (side < 0) {
+    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  } else {
+    posix_spawn_file_actions_adddup2(&actions, side, 2);
+    posix_spawn_file_actions_addclose(&actions, terminal);
+  }
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw std::runtime_error("cannot start " + argv_text[0]);
   return pid;
+}
+
+}  // namespace
+
+pid_t start(const Scratch& scratch, const std::vector<std::string>& args) {
+  return spawn(scratch, args);
 }
 
 int wait_exit_code(pid_t pid) {
@@ -81,22 +97,8 @@ Outcome run_in_terminal(const Scratch& scratch, const std::vector<std::string>& 
   if (::openpty(&terminal, &side, nullptr, nullptr, nullptr) != 0) {
     throw std::runtime_error("openpty failed");
   }
-  std::vector<std::string> argv_text{GRAINSTORM_CLI};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const std::string out = (scratch.dir() / "stdout").string();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, side, 2);
-  posix_spawn_file_actions_addclose(&actions, terminal);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = spawn(scratch, args, side, terminal);
   ::close(side);
-  if (rc != 0) throw std::runtime_error("cannot start " + argv_text[0]);
   Outcome o;
   // The terminal reads EIO once the child, its last writer, is gone.
   char chunk[4096];
