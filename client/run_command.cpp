@@ -132,12 +132,8 @@ CheckpointInterval parse_interval(const std::string& text) {
 // goes on from (its trajectory keeps the frames up to there).
 std::unique_ptr<analysis::TrajectoryRecorder> trajectory_recorder(
     const Scene& scene, const std::string& dir, std::optional<std::int64_t> through_step) {
-  if (!scene.output.trajectory) return nullptr;
-  const auto format = scene.output.trajectory->format;
-  const auto path = std::filesystem::path(dir) / analysis::trajectory_file_name(format);
   try {
-    return std::make_unique<analysis::TrajectoryRecorder>(
-        scene, analysis::open_trajectory(format, path, through_step));
+    return analysis::record_trajectory(scene, dir, through_step);
   } catch (const std::exception& e) {
     refuse(e.what());
   }

@@ -72,17 +72,6 @@ std::unique_ptr<Simulation> simulation(const Scene& scene,
   }
 }
 
-std::unique_ptr<analysis::TrajectoryRecorder> recorder(const Scene& scene,
-                                                       const std::filesystem::path& dir,
-                                                       const std::optional<JobCheckpoint>& from) {
-  if (!scene.output.trajectory || dir.empty()) return nullptr;
-  const TrajectoryFormat format = scene.output.trajectory->format;
-  std::filesystem::create_directories(dir);
-  return std::make_unique<analysis::TrajectoryRecorder>(
-      scene, analysis::open_trajectory(format, dir / analysis::trajectory_file_name(format),
-                                       from ? std::optional(from->step) : std::nullopt));
-}
-
 }  // namespace
 
 RunOutcome run_scene(std::string_view scene_json, RunHooks& hooks,
@@ -91,7 +80,11 @@ RunOutcome run_scene(std::string_view scene_json, RunHooks& hooks,
   return guarded([&](RunOutcome& outcome) {
     const Scene scene = protocol::parse_scene_text(scene_json);
     const auto sim = simulation(scene, from);
-    const auto trajectory_recorder = recorder(scene, trajectory_dir, from);
+    const auto trajectory_recorder =
+        trajectory_dir.empty()
+            ? nullptr
+            : analysis::record_trajectory(scene, trajectory_dir,
+                                          from ? std::optional(from->step) : std::nullopt);
     HookObserver observer(hooks, from ? from->frames : 0, nullptr, trajectory_recorder.get());
     const Summary summary = sim->run(observer);
     if (trajectory_recorder) {

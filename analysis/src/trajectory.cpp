@@ -33,4 +33,14 @@ void TrajectoryRecorder::record(const Simulation& sim, bool last) {
   last_ = step;
 }
 
+std::unique_ptr<TrajectoryRecorder> record_trajectory(const Scene& scene,
+                                                      const std::filesystem::path& dir,
+                                                      std::optional<std::int64_t> through_step) {
+  if (!scene.output.trajectory) return nullptr;
+  const TrajectoryFormat format = scene.output.trajectory->format;
+  std::filesystem::create_directories(dir);
+  return std::make_unique<TrajectoryRecorder>(
+      scene, open_trajectory(format, dir / trajectory_file_name(format), through_step));
+}
+
 }  // namespace grainstorm::analysis

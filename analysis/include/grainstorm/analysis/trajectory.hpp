@@ -63,4 +63,11 @@ class TrajectoryRecorder {
   std::optional<std::int64_t> last_;
 };
 
+// The recorder of the scene's output.trajectory, into `dir` (made if missing) under
+// trajectory_file_name(); none when the scene has no trajectory. `through_step` as in
+// open_trajectory().
+std::unique_ptr<TrajectoryRecorder> record_trajectory(const Scene& scene,
+                                                      const std::filesystem::path& dir,
+                                                      std::optional<std::int64_t> through_step);
+
 }  // namespace grainstorm::analysis
